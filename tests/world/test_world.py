@@ -1,0 +1,102 @@
+import numpy as np
+import pytest
+
+from voxedit.blocks import block_id
+from voxedit.world import CHUNK_SIZE, World, chunk_of
+
+STONE, DIRT, TORCH = block_id("stone"), block_id("dirt"), block_id("torch")
+
+
+def test_empty_world_is_air_under_open_sky():
+    world = World()
+    assert CHUNK_SIZE == 32
+    assert world.get_voxel(0, 0, 0) == 0
+    assert world.get_voxel(-1000, 255, 12345) == 0
+    assert world.sunlight(5, 0, 5) == 15 and world.blocklight(5, 0, 5) == 0
+    assert world.chunk_keys() == []
+
+
+def test_set_and_get_with_negative_coordinates():
+    world = World()
+    world.set_voxel(-1, 10, -33, "stone")
+    world.set_voxel(31, 10, 32, DIRT)
+    assert world.get_voxel(-1, 10, -33) == STONE
+    assert world.get_voxel(31, 10, 32) == DIRT
+    assert world.get_voxel(0, 10, -33) == 0
+    assert chunk_of(-1, 10, -33) == (-1, 0, -2)
+    assert world.chunk((-1, 0, -2)).blocks.view()[31, 10, 31] == STONE
+
+
+@pytest.mark.parametrize("y", [-1, 256, 1000])
+def test_y_outside_world_raises_and_changes_nothing(y):
+    world = World()
+    with pytest.raises(ValueError):
+        world.set_voxel(0, y, 0, STONE)
+    with pytest.raises(ValueError):
+        world.get_voxel(0, y, 0)
+    assert world.chunk_keys() == []
+
+
+@pytest.mark.parametrize("block", ["obsidian", 200, -3])
+def test_unknown_block_raises_and_changes_nothing(block):
+    world = World()
+    with pytest.raises(ValueError):
+        world.set_voxel(0, 0, 0, block)
+    assert world.chunk_keys() == []
+
+
+def test_region_round_trip_across_chunks():
+    world = World()
+    rng = np.random.default_rng(5)
+    blocks = rng.choice([0, STONE, DIRT], size=(40, 9, 37)).astype(np.uint8)
+    world.set_region((-20, 28, 15), blocks)
+    np.testing.assert_array_equal(world.get_region((-20, 28, 15), (20, 37, 52)), blocks)
+    assert world.get_voxel(-20, 28, 15) == blocks[0, 0, 0]
+    assert world.get_voxel(19, 36, 51) == blocks[-1, -1, -1]
+
+
+@pytest.mark.parametrize(
+    "lo, blocks",
+    [
+        ((0, 250, 0), np.zeros((1, 8, 1), np.uint8)),
+        ((0, -1, 0), np.zeros((1, 2, 1), np.uint8)),
+        ((0, 0, 0), np.zeros((2, 2), np.uint8)),
+        ((0, 0, 0), np.full((2, 2, 2), 255, np.uint8)),
+        ((0, 0, 0), np.zeros((2, 2, 2), np.float64)),
+    ],
+)
+def test_bad_region_raises_and_changes_nothing(lo, blocks):
+    world = World()
+    with pytest.raises(ValueError):
+        world.set_region(lo, blocks)
+    assert world.chunk_keys() == []
+
+
+def test_uniform_chunks_keep_no_array():
+    world = World()
+    world.set_region((0, 0, 0), np.full((32, 32, 32), STONE, np.uint8))
+    chunk = world.chunk((0, 0, 0))
+    assert chunk.blocks.uniform and chunk.blocks.value == STONE
+    assert chunk.light.uniform and chunk.light.value == 0  # solid stone is dark
+    world.set_voxel(5, 5, 5, 0)
+    assert not chunk.blocks.uniform
+    world.set_voxel(5, 5, 5, STONE)
+    assert chunk.blocks.uniform and chunk.blocks.nbytes == 0
+    assert chunk.nbytes == 0
+
+
+def test_edit_reports_neighbour_chunks_at_a_border():
+    world = World()
+    changed = world.set_voxel(31, 40, 0, STONE)
+    assert {(0, 1, 0), (1, 1, 0), (0, 1, -1)} <= changed
+    before = world.chunk_version((1, 1, 0))
+    world.set_voxel(31, 40, 5, STONE)
+    assert world.chunk_version((1, 1, 0)) > before
+
+
+def test_listener_hears_changed_chunks():
+    world = World()
+    heard = []
+    world.add_listener(heard.append)
+    changed = world.set_voxel(3, 3, 3, TORCH)
+    assert heard == [changed] and (0, 0, 0) in changed

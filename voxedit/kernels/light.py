@@ -1,0 +1,202 @@
+"""Numba flood-fill light: incremental spreading and the two-queue removal.
+
+Light lives in one byte per cell: sun in the high nibble, block light in the
+low one. The kernels work on a *window*: a box of voxels and light copied out
+of the world, whose outermost layer of cells (the margin) is read as a fixed
+source and never written. The caller sizes the window so that no change can
+reach the margin (light travels at most 15 cells), which makes the result
+equal to relighting the whole world.
+
+Rules (levels 0..15), the same for every transparent block, water and
+leaves included, so one rule explains every value a person sees:
+
+- sun: a non-opaque cell with nothing opaque above it has 15 (15 travels
+  straight down without loss); any other non-opaque cell has its brightest
+  neighbour's sun minus 1; opaque cells have 0.
+- block light: a non-opaque cell has the larger of its own emission and its
+  brightest neighbour's level minus 1; an opaque cell has its own emission.
+
+Queue entries pack a cell's window coordinates as x | y << 10 | z << 20, so
+neighbours and the margin test need no division.
+"""
+
+import numpy as np
+from numba import njit
+
+SUN_SHIFT = 4
+BLOCK_SHIFT = 0
+_MASK10 = 1023
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _pack(x, y, z):
+    return x | (y << 10) | (z << 20)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _push(queue, size, value):
+    if size == queue.size:
+        grown = np.empty(queue.size * 2, np.int64)
+        grown[:size] = queue
+        queue = grown
+    queue[size] = value
+    return queue, size + 1
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _level(light, x, y, z, shift):
+    return (light[x, y, z] >> shift) & 15
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _set_level(light, x, y, z, shift, level):
+    light[x, y, z] = (light[x, y, z] & (0xF0 >> shift)) | (level << shift)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _in_margin(x, y, z, shape):
+    return x == 0 or y == 0 or z == 0 or x == shape[0] - 1 or y == shape[1] - 1 or z == shape[2] - 1
+
+
+_DX = (1, -1, 0, 0, 0, 0)
+_DY = (0, 0, 1, -1, 0, 0)
+_DZ = (0, 0, 0, 0, 1, -1)
+_DOWN = 3
+
+
+@njit(cache=True, nogil=True)
+def _relight_channel(voxels, light, opaque, emission, seeds, shift, box):
+    """Update one channel after the cells in `seeds` (packed, interior) changed block.
+
+    `box` (6 ints: lo x, y, z, hi x, y, z) grows to cover every written cell.
+    """
+    sun = shift == SUN_SHIFT
+    shape = voxels.shape
+    removal = np.empty(max(64, seeds.size * 8), np.int64)
+    refill = np.empty(max(64, seeds.size * 8), np.int64)
+    n_removal = 0
+    n_refill = 0
+    for p in seeds:
+        x, y, z = p & _MASK10, (p >> 10) & _MASK10, p >> 20
+        old = _level(light, x, y, z, shift)
+        _set_level(light, x, y, z, shift, 0)
+        _grow(box, x, y, z)
+        if old > 0:
+            removal, n_removal = _push(removal, n_removal, p | (np.int64(old) << 30))
+        # light flows back in from every lit neighbour, and out of a new emitter
+        for d in range(6):
+            nx, ny, nz = x + _DX[d], y + _DY[d], z + _DZ[d]
+            if _level(light, nx, ny, nz, shift) > 0:
+                refill, n_refill = _push(refill, n_refill, _pack(nx, ny, nz))
+    # unspread: clear every cell whose light came through the removed ones
+    head = 0
+    while head < n_removal:
+        entry = removal[head]
+        head += 1
+        level = entry >> 30
+        x, y, z = entry & _MASK10, (entry >> 10) & _MASK10, (entry >> 20) & _MASK10
+        for d in range(6):
+            nx, ny, nz = x + _DX[d], y + _DY[d], z + _DZ[d]
+            nl = _level(light, nx, ny, nz, shift)
+            if nl == 0:
+                continue
+            fed = nl < level or (sun and d == _DOWN and level == 15 and nl == 15)
+            if fed and not _in_margin(nx, ny, nz, shape):
+                _set_level(light, nx, ny, nz, shift, 0)
+                _grow(box, nx, ny, nz)
+                removal, n_removal = _push(removal, n_removal, _pack(nx, ny, nz) | (np.int64(nl) << 30))
+            else:
+                refill, n_refill = _push(refill, n_refill, _pack(nx, ny, nz))
+    if not sun:
+        for p in seeds:
+            refill, n_refill = _seed_emitter(voxels, light, emission, p, refill, n_refill)
+        for i in range(n_removal):
+            refill, n_refill = _seed_emitter(voxels, light, emission, removal[i] & 0x3FFFFFFF, refill, n_refill)
+    _spread(voxels, light, opaque, shift, refill, n_refill, box)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _seed_emitter(voxels, light, emission, p, queue, size):
+    x, y, z = p & _MASK10, (p >> 10) & _MASK10, p >> 20
+    e = emission[voxels[x, y, z]]
+    if e > _level(light, x, y, z, BLOCK_SHIFT):
+        _set_level(light, x, y, z, BLOCK_SHIFT, e)
+        queue, size = _push(queue, size, p)
+    return queue, size
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _grow(box, x, y, z):
+    box[0] = min(box[0], x)
+    box[1] = min(box[1], y)
+    box[2] = min(box[2], z)
+    box[3] = max(box[3], x + 1)
+    box[4] = max(box[4], y + 1)
+    box[5] = max(box[5], z + 1)
+
+
+@njit(cache=True, nogil=True)
+def _spread(voxels, light, opaque, shift, queue, size, box):
+    """Breadth-first spread from the queued cells into darker transparent cells."""
+    sun = shift == SUN_SHIFT
+    shape = voxels.shape
+    head = 0
+    while head < size:
+        p = queue[head]
+        head += 1
+        x, y, z = p & _MASK10, (p >> 10) & _MASK10, p >> 20
+        level = _level(light, x, y, z, shift)
+        if level <= 1:
+            continue
+        for d in range(6):
+            nx, ny, nz = x + _DX[d], y + _DY[d], z + _DZ[d]
+            if nx < 0 or ny < 0 or nz < 0 or nx >= shape[0] or ny >= shape[1] or nz >= shape[2]:
+                continue
+            if _in_margin(nx, ny, nz, shape) or opaque[voxels[nx, ny, nz]]:
+                continue
+            target = level if (sun and d == _DOWN and level == 15) else level - 1
+            if target > _level(light, nx, ny, nz, shift):
+                _set_level(light, nx, ny, nz, shift, target)
+                _grow(box, nx, ny, nz)
+                queue, size = _push(queue, size, _pack(nx, ny, nz))
+
+
+@njit(cache=True, nogil=True)
+def relight_window(voxels, light, opaque, emission, sun_seeds, block_seeds):
+    """Relight a window after some of its blocks changed.
+
+    `voxels` holds the new blocks and `light` the light from before the
+    change, updated in place. `sun_seeds` are the (packed, interior) cells
+    whose opacity changed, `block_seeds` those whose opacity or emission
+    changed. Returns the box (lo x, y, z, hi x, y, z) of written cells.
+    """
+    box = np.array([voxels.shape[0], voxels.shape[1], voxels.shape[2], 0, 0, 0], np.int64)
+    _relight_channel(voxels, light, opaque, emission, sun_seeds, SUN_SHIFT, box)
+    _relight_channel(voxels, light, opaque, emission, block_seeds, BLOCK_SHIFT, box)
+    return box
+
+
+@njit(cache=True, nogil=True)
+def changed_cells(old, new, opaque, emission, origin):
+    """The cells whose change matters to light, as (sun seeds, block seeds).
+
+    `old` and `new` are boxes of blocks placed at `origin` inside the window;
+    sun cares about opacity, block light about opacity and emission.
+    """
+    sun = np.empty(old.size, np.int64)
+    block = np.empty(old.size, np.int64)
+    n_sun = 0
+    n_block = 0
+    for x in range(old.shape[0]):
+        for y in range(old.shape[1]):
+            for z in range(old.shape[2]):
+                a = old[x, y, z]
+                b = new[x, y, z]
+                p = _pack(x + origin[0], y + origin[1], z + origin[2])
+                if opaque[a] != opaque[b]:
+                    sun[n_sun] = p
+                    n_sun += 1
+                if opaque[a] != opaque[b] or emission[a] != emission[b]:
+                    block[n_block] = p
+                    n_block += 1
+    return sun[:n_sun], block[:n_block]

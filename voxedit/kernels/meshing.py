@@ -1,0 +1,354 @@
+"""Numba meshing kernel: bit-parallel face culling, per-face AO and light, greedy merge.
+
+The input is a *padded* voxel array: the box to mesh plus a one-cell border
+that is read (for culling, AO and light) but never meshed. Each (x, y) column
+of the box becomes two 64-bit words over z: which cells are non-air and which
+are opaque. Face visibility for all six directions then costs one word
+operation per column (neighbouring columns for X and Y, a shift for Z), so the
+kernel only ever touches cells that actually show a face. The greedy merge
+walks those visibility bits with count-trailing-zeros in exactly the order of
+the classic slice-by-slice mask scan, which makes its output identical to
+that scan's (see `mesh_reference.greedy_reference`).
+
+Output rows are int16: x, y, z, face, du, dv, block, ao0..ao3 and, when light
+is meshed, sun0..sun3 and blocklight0..blocklight3, so the caller can view
+them as a structured array without copying.
+"""
+
+import numpy as np
+from numba import njit
+from numba.cpython.unsafe.numbers import trailing_zeros
+
+NAIVE, CULLED, GREEDY = 0, 1, 2
+BASE_COLUMNS = 11
+LIGHT_COLUMNS = 19
+
+_ONE = np.uint64(1)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _bit(value, shift):
+    return np.uint64(value) << np.uint64(shift)
+
+
+@njit(cache=True, nogil=True)
+def _column_masks(padded, opaque):
+    """Per-cell opacity, and non-air and opaque words per padded (x, y) column
+    over the box's z range.
+
+    The z border cells are kept apart in `pad_lo`/`pad_hi` (bit 0 opaque,
+    bit 1 non-air) so that a box side may use all 64 bits. The table lookup
+    runs as its own flat pass so that the bit-packing loop has no gather.
+    """
+    nx, ny, nz2 = padded.shape
+    nz = nz2 - 2
+    flat = padded.ravel()
+    cells = np.empty(flat.size, np.uint8)
+    for i in range(flat.size):
+        cells[i] = opaque[flat[i]]
+    cells3 = cells.reshape(padded.shape)
+    nonair = np.zeros((nx, ny), np.uint64)
+    solid = np.zeros((nx, ny), np.uint64)
+    pad_lo = np.zeros((nx, ny), np.uint8)
+    pad_hi = np.zeros((nx, ny), np.uint8)
+    for x in range(nx):
+        for y in range(ny):
+            row = padded[x, y]
+            opaque_row = cells3[x, y]
+            n = np.uint64(0)
+            o = np.uint64(0)
+            for z in range(nz):
+                n |= np.uint64(row[z + 1] != 0) << np.uint64(z)
+                o |= np.uint64(opaque_row[z + 1]) << np.uint64(z)
+            nonair[x, y] = n
+            solid[x, y] = o
+            pad_lo[x, y] = opaque_row[0] | (2 if row[0] != 0 else 0)
+            pad_hi[x, y] = opaque_row[nz + 1] | (2 if row[nz + 1] != 0 else 0)
+    return nonair, solid, pad_lo, pad_hi, cells
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _neighbour_words(face, x, y, nonair, solid, pad_lo, pad_hi, nz):
+    """The (non-air, opaque) words of the cells in front of column (x, y) for `face`."""
+    if face == 0:
+        return nonair[x + 1, y], solid[x + 1, y]
+    if face == 1:
+        return nonair[x - 1, y], solid[x - 1, y]
+    if face == 2:
+        return nonair[x, y + 1], solid[x, y + 1]
+    if face == 3:
+        return nonair[x, y - 1], solid[x, y - 1]
+    top = np.uint64(nz - 1)
+    if face == 4:
+        n = (nonair[x, y] >> _ONE) | (_bit(pad_hi[x, y] >> 1, 0) << top)
+        o = (solid[x, y] >> _ONE) | (_bit(pad_hi[x, y] & 1, 0) << top)
+        return n, o
+    n = (nonair[x, y] << _ONE) | _bit(pad_lo[x, y] >> 1, 0)
+    o = (solid[x, y] << _ONE) | _bit(pad_lo[x, y] & 1, 0)
+    return n, o
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _ao(side1, side2, corner):
+    """3 minus the opaque cells, or 0 when both sides are opaque; branch-free,
+    since AO patterns are too irregular for the branch predictor."""
+    s1 = np.int64(side1)
+    s2 = np.int64(side2)
+    c = np.int64(corner)
+    return 3 - s1 - s2 - c - (s1 & s2 & (1 - c))
+
+
+@njit(cache=True, nogil=True)
+def _face_ao(om, op, vm, vp, mm, pm, pp, mp):
+    """The four corner AO values packed 2 bits each, from the opacity of the
+    eight cells around the front cell (o: along U, v: along V; m/p: minus/plus)."""
+    return _ao(om, vm, mm) | (_ao(op, vm, pm) << 2) | (_ao(op, vp, pp) << 4) | (_ao(om, vp, mp) << 6)
+
+
+_ROUNDED_MEAN = np.array([0, 1 << 17, 1 << 16, 43691, 1 << 15], np.int64)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _corner_light(front, side1, side2, corner, open1, open2, open_corner):
+    """Smooth light at one corner: the mean of the open cells around it, rounded.
+
+    Opaque cells are left out (their darkness is AO's job), and the diagonal
+    counts only when it can be seen past at least one of the two sides. The
+    rounded mean (2 t + n) // (2 n) is a multiply by a fixed-point reciprocal
+    (exact for these small sums): a division per corner would cost more than
+    the rest of the face.
+    """
+    o1 = np.int64(open1)
+    o2 = np.int64(open2)
+    oc = np.int64(open_corner) & (o1 | o2)
+    total = front + o1 * side1 + o2 * side2 + oc * corner
+    count = 1 + o1 + o2 + oc
+    return ((2 * total + count) * _ROUNDED_MEAN[count]) >> 18
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _face_light(f, um, up, vm, vp, mm, pm, pp, mp, ao_solid):
+    """Sun and block light of the four corners, 16 bits each, from the packed
+    light bytes (sun << 4 | block) of the front cell and its eight neighbours."""
+    om, op, sm, sp, omm, opm, opp, omp = ao_solid
+    light = 0
+    for shift in (0, 4):  # block light (low nibble) ends up above sun (high nibble)
+        a, b, c, d = (f >> shift) & 15, (um >> shift) & 15, (up >> shift) & 15, (vm >> shift) & 15
+        e, g, h, i = (vp >> shift) & 15, (mm >> shift) & 15, (pm >> shift) & 15, (pp >> shift) & 15
+        j = (mp >> shift) & 15
+        c0 = _corner_light(a, b, d, g, 1 - om, 1 - sm, 1 - omm)
+        c1 = _corner_light(a, c, d, h, 1 - op, 1 - sm, 1 - opm)
+        c2 = _corner_light(a, c, e, i, 1 - op, 1 - sp, 1 - opp)
+        c3 = _corner_light(a, b, e, j, 1 - om, 1 - sp, 1 - omp)
+        light = (light << 16) | c0 | (c1 << 4) | (c2 << 8) | (c3 << 12)
+    return light
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _popcount(w):
+    w = w - ((w >> np.uint64(1)) & np.uint64(0x5555555555555555))
+    w = (w & np.uint64(0x3333333333333333)) + ((w >> np.uint64(2)) & np.uint64(0x3333333333333333))
+    w = (w + (w >> np.uint64(4))) & np.uint64(0x0F0F0F0F0F0F0F0F)
+    return (w * np.uint64(0x0101010101010101)) >> np.uint64(56)
+
+
+@njit(cache=True, nogil=True)
+def _visible_words(face, nonair, solid, pad_lo, pad_hi, flat, method, sx, sy, nz):
+    """Per interior column (x, y), the bits z whose `face` is emitted."""
+    nx = nonair.shape[0] - 2
+    ny = nonair.shape[1] - 2
+    full = (_ONE << np.uint64(nz)) - _ONE if nz < 64 else ~np.uint64(0)
+    out = np.zeros((nx, ny), np.uint64)
+    normal = (sx, -sx, sy, -sy, 1, -1)[face]
+    for x in range(nx):
+        for y in range(ny):
+            own = nonair[x + 1, y + 1]
+            if own == 0:
+                continue
+            if method == NAIVE:
+                out[x, y] = own
+                continue
+            n_nonair, n_solid = _neighbour_words(face, x + 1, y + 1, nonair, solid, pad_lo, pad_hi, nz)
+            vis = own & ~n_solid & full
+            # a see-through neighbour hides the face only when it is the same block
+            same_check = vis & n_nonair
+            base = (x + 1) * sx + (y + 1) * sy + 1
+            while same_check:
+                z = np.int64(trailing_zeros(same_check))
+                same_check &= same_check - _ONE
+                c = base + z
+                if flat[c] == flat[c + normal]:
+                    vis &= ~(_ONE << np.uint64(z))
+            out[x, y] = vis
+    return out
+
+
+@njit(cache=True, nogil=True)
+def mesh_padded(padded, light, opaque, method, with_light):
+    """Mesh the interior of `padded` (and read `light`, same shape, when `with_light`).
+
+    Returns an int16 array, one row per quad (see the module docstring).
+    Each face direction is laid out as slices s along its normal with rows u
+    and bits v (X faces: x, y, z; Y faces: y, x, z; Z faces: z, x, y), and
+    keys are computed one slice at a time into a small reused grid.
+    """
+    nx2, ny2, nz2 = padded.shape
+    nx, ny, nz = nx2 - 2, ny2 - 2, nz2 - 2
+    nonair, solid, pad_lo, pad_hi, cells = _column_masks(padded, opaque)
+    sx, sy = ny2 * nz2, nz2
+    flat = padded.ravel()
+    lflat = light.ravel()
+    words = np.zeros((6, nx, ny), np.uint64)
+    total = 0
+    for face in range(6):
+        words[face] = _visible_words(face, nonair, solid, pad_lo, pad_hi, flat, method, sx, sy, nz)
+        for x in range(nx):
+            for y in range(ny):
+                total += _popcount(words[face, x, y])
+    out = np.empty((total, LIGHT_COLUMNS if with_light else BASE_COLUMNS), np.int16)
+    size = max(nx, ny, nz)
+    rows = np.zeros((size, size), np.uint64)
+    keys = np.empty((size, size), np.int64)
+    count = 0
+    for face in range(6):
+        _slice_rows(words[face], face, rows)
+        ns = (nx, ny, nz)[face // 2]
+        for s in range(ns):
+            if _any(rows[s]):
+                _slice_keys(rows[s], s, face, flat, cells, lflat, with_light, sx, sy, keys)
+                count = _emit_quads(rows[s], keys, s, face, method == GREEDY, out, count)
+    return out[:count]
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _any(words):
+    for w in words:
+        if w:
+            return True
+    return False
+
+
+@njit(cache=True, nogil=True)
+def _slice_rows(words, face, rows):
+    """Fill rows[s, u] with the visible bits v of `face` (see `mesh_padded` for the axes)."""
+    nx, ny = words.shape
+    rows[:] = 0
+    axis = face // 2
+    for x in range(nx):
+        for y in range(ny):
+            w = words[x, y]
+            if axis == 0:
+                rows[x, y] = w
+            elif axis == 1:
+                rows[y, x] = w
+            else:
+                while w:
+                    z = np.int64(trailing_zeros(w))
+                    w &= w - _ONE
+                    rows[z, x] |= _ONE << np.uint64(y)
+
+
+@njit(cache=True, nogil=True)
+def _slice_keys(rows, s, face, flat, solid, lflat, with_light, sx, sy, keys):
+    """keys[u, v] for every set bit of one slice: block, AO and (optionally) light."""
+    axis = face // 2
+    normal = (sx, -sx, sy, -sy, 1, -1)[face]
+    du = sy if axis == 0 else sx
+    dv = sy if axis == 2 else 1
+    for u in range(rows.shape[0]):
+        w = rows[u]
+        while w:
+            v = np.int64(trailing_zeros(w))
+            w &= w - _ONE
+            if axis == 0:
+                c = (s + 1) * sx + (u + 1) * sy + v + 1
+            elif axis == 1:
+                c = (u + 1) * sx + (s + 1) * sy + v + 1
+            else:
+                c = (u + 1) * sx + (v + 1) * sy + s + 1
+            f = np.uint64(c + normal)
+            du = np.uint64(du)
+            dv = np.uint64(dv)
+            solid8 = (
+                solid[f - du],
+                solid[f + du],
+                solid[f - dv],
+                solid[f + dv],
+                solid[f - du - dv],
+                solid[f + du - dv],
+                solid[f + du + dv],
+                solid[f - du + dv],
+            )
+            key = np.int64(flat[c]) | (np.int64(_face_ao(*solid8)) << 8)
+            if with_light:
+                light = _face_light(
+                    np.int64(lflat[f]),
+                    np.int64(lflat[f - du]),
+                    np.int64(lflat[f + du]),
+                    np.int64(lflat[f - dv]),
+                    np.int64(lflat[f + dv]),
+                    np.int64(lflat[f - du - dv]),
+                    np.int64(lflat[f + du - dv]),
+                    np.int64(lflat[f + du + dv]),
+                    np.int64(lflat[f - du + dv]),
+                    solid8,
+                )
+                key |= light << 16
+            keys[u, v] = key
+
+
+@njit(cache=True, nogil=True)
+def _emit_quads(rows, keys, s, face, merge, out, count):
+    """Classic greedy scan of one slice over its set bits: lowest v first, the
+    widest run along v, then extended along u while the whole run matches."""
+    nu, nv = keys.shape
+    axis = face // 2
+    for u in range(nu):
+        while rows[u]:
+            v0 = np.int64(trailing_zeros(rows[u]))
+            key = keys[u, v0]
+            v1 = v0 + 1
+            if merge:
+                while v1 < nv and (rows[u] >> np.uint64(v1)) & _ONE and keys[u, v1] == key:
+                    v1 += 1
+            width = v1 - v0
+            run = (((_ONE << np.uint64(width)) - _ONE) if width < 64 else ~np.uint64(0)) << np.uint64(v0)
+            u1 = u + 1
+            if merge:
+                while u1 < nu and (rows[u1] & run) == run and _same_keys(keys, u1, v0, v1, key):
+                    u1 += 1
+            for uu in range(u, u1):
+                rows[uu] &= ~run
+            _write_quad(out, count, axis, face, s, u, v0, u1 - u, width, key)
+            count += 1
+    return count
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _same_keys(keys, u, v0, v1, key):
+    for v in range(v0, v1):
+        if keys[u, v] != key:
+            return False
+    return True
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _write_quad(out, row, axis, face, s, u, v, du, dv, key):
+    if axis == 0:
+        x, y, z = s, u, v
+    elif axis == 1:
+        x, y, z = u, s, v
+    else:
+        x, y, z = u, v, s
+    out[row, 0] = x
+    out[row, 1] = y
+    out[row, 2] = z
+    out[row, 3] = face
+    out[row, 4] = du
+    out[row, 5] = dv
+    out[row, 6] = key & 255
+    for i in range(4):
+        out[row, 7 + i] = (key >> (8 + 2 * i)) & 3
+    if out.shape[1] > BASE_COLUMNS:
+        for i in range(8):
+            out[row, 11 + i] = (key >> (16 + 4 * i)) & 15

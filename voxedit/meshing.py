@@ -1,0 +1,88 @@
+"""Turning voxels into quads: the public meshing API.
+
+A quad is one rectangle of faces. Faces are numbered 0..5 for +X, -X, +Y,
+-Y, +Z, -Z; a face's in-plane axes (U, V) are the two other axes in
+increasing order (X faces: y, z; Y faces: x, z; Z faces: x, y). A quad at
+(x, y, z) with extent (du, dv) covers that face of the voxels
+(x, y, z) + i*U + j*V for 0 <= i < du, 0 <= j < dv.
+
+`ao` holds its corners (u0, v0), (u0+du, v0), (u0+du, v0+dv), (u0, v0+dv),
+each 0 (darkest) to 3 (open), from the two side cells and the corner cell in
+front of the face. Meshes of world chunks add `sun` and `blocklight` for the
+same four corners (see `World.mesh_chunk`).
+
+Every field is int16, so a kernel's row array is viewed as these records
+without a copy.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from voxedit.blocks import OPAQUE, block_count
+from voxedit.kernels.meshing import CULLED, GREEDY, NAIVE, mesh_padded
+
+MAX_SIDE = 64
+METHODS = {"naive": NAIVE, "culled": CULLED, "greedy": GREEDY}
+
+QUAD_DTYPE = np.dtype(
+    [
+        ("x", np.int16),
+        ("y", np.int16),
+        ("z", np.int16),
+        ("face", np.int16),
+        ("du", np.int16),
+        ("dv", np.int16),
+        ("block", np.int16),
+        ("ao", np.int16, (4,)),
+    ]
+)
+LIT_QUAD_DTYPE = np.dtype(QUAD_DTYPE.descr + [("sun", np.int16, (4,)), ("blocklight", np.int16, (4,))])
+
+_NO_LIGHT = np.zeros((1, 1, 1), np.uint8)
+
+
+def method_code(method: str) -> int:
+    """The kernel's code for a method name; ValueError for an unknown one."""
+    try:
+        return METHODS[method]
+    except (KeyError, TypeError):
+        raise ValueError(f"unknown meshing method {method!r}; use one of {sorted(METHODS)}") from None
+
+
+def as_quads(rows: np.ndarray) -> np.ndarray:
+    """View kernel rows (int16, one row per quad) as QUAD_DTYPE or LIT_QUAD_DTYPE records."""
+    dtype = LIT_QUAD_DTYPE if rows.shape[1] * 2 == LIT_QUAD_DTYPE.itemsize else QUAD_DTYPE
+    return np.ascontiguousarray(rows).view(dtype).reshape(-1)
+
+
+def mesh_voxels(voxels: np.ndarray, method: str = "greedy") -> np.ndarray:
+    """Quads for a box of voxels indexed [x, y, z]; cells outside the box count as air.
+
+    Parameters
+    ----------
+    voxels : 3-D integer array of block ids, each side at most 64.
+    method : "naive" (every face of every non-air voxel), "culled" (faces whose
+        neighbour is neither opaque nor the same block) or "greedy" (culled
+        faces merged into rectangles of equal block and AO).
+    """
+    code = method_code(method)
+    voxels = validate_voxels(voxels)
+    padded = np.zeros(tuple(s + 2 for s in voxels.shape), np.uint8)
+    padded[1:-1, 1:-1, 1:-1] = voxels
+    return as_quads(mesh_padded(padded, _NO_LIGHT, OPAQUE, code, False))
+
+
+def validate_voxels(voxels: np.ndarray, max_side: int = MAX_SIDE) -> np.ndarray:
+    """`voxels` as uint8 after checking dtype, shape and block ids; ValueError otherwise."""
+    if not isinstance(voxels, np.ndarray):
+        raise ValueError(f"voxels must be a numpy array, got {type(voxels).__name__}")
+    if voxels.ndim != 3:
+        raise ValueError(f"voxels must be 3-D [x, y, z], got shape {voxels.shape}")
+    if not (np.issubdtype(voxels.dtype, np.integer) or voxels.dtype == np.bool_):
+        raise ValueError(f"voxels must hold integer block ids, got dtype {voxels.dtype}")
+    if max(voxels.shape) > max_side:
+        raise ValueError(f"each side must be at most {max_side}, got shape {voxels.shape}")
+    if voxels.size and (voxels.min() < 0 or voxels.max() >= block_count()):
+        raise ValueError(f"voxels hold unknown block ids (range {voxels.min()}..{voxels.max()})")
+    return voxels.astype(np.uint8, copy=False)

@@ -1,0 +1,79 @@
+"""The GPU quad format: one 12-byte record per quad, expanded to two triangles
+in the vertex shader (3 bytes per vertex).
+
+Bit layout, three little-endian u32 words per quad:
+
+=====  =======  ===========================================================
+word   bits     field
+=====  =======  ===========================================================
+0      0-4      x, chunk-local 0..31
+0      5-9      y
+0      10-14    z
+0      15-17    face 0..5 (+X, -X, +Y, -Y, +Z, -Z)
+0      18-22    du - 1 (extent along U, 1..32)
+0      23-27    dv - 1
+0      28       flip: split along the (u0+du, v0)-(u0, v0+dv) diagonal
+1      0-7      block id
+1      8-15     AO of corners 0..3, 2 bits each (0 dark .. 3 open)
+2      0-15     sun of corners 0..3, 4 bits each
+2      16-31    block light of corners 0..3, 4 bits each
+=====  =======  ===========================================================
+
+Corners are numbered as in `voxedit.meshing`: (u0, v0), (u0+du, v0),
+(u0+du, v0+dv), (u0, v0+dv). The quad is split along the diagonal whose two
+corners are darker in sum (corners 0-2 unless ao0 + ao2 > ao1 + ao3), so
+interpolation never draws a bright crease through an occluded corner.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from voxedit.meshing import LIT_QUAD_DTYPE
+
+WORDS_PER_QUAD = 3
+
+
+def flip_diagonal(ao: np.ndarray) -> np.ndarray:
+    """True where a quad (rows of 4 AO values) is split along corners 1-3."""
+    ao = ao.astype(np.int32)
+    return ao[:, 0] + ao[:, 2] > ao[:, 1] + ao[:, 3]
+
+
+def pack_quads(quads: np.ndarray) -> np.ndarray:
+    """Pack lit quads (as from `World.mesh_chunk`) into an (n, 3) uint32 array."""
+    q = {name: quads[name].astype(np.uint32) for name in LIT_QUAD_DTYPE.names}
+    if len(quads) and (q["du"].min() < 1 or q["du"].max() > 32 or q["dv"].min() < 1 or q["dv"].max() > 32):
+        raise ValueError("quad extents must be 1..32 to pack")
+    out = np.empty((len(quads), WORDS_PER_QUAD), np.uint32)
+    out[:, 0] = (
+        q["x"]
+        | (q["y"] << 5)
+        | (q["z"] << 10)
+        | (q["face"] << 15)
+        | ((q["du"] - 1) << 18)
+        | ((q["dv"] - 1) << 23)
+        | (flip_diagonal(quads["ao"]).astype(np.uint32) << 28)
+    )
+    out[:, 1] = q["block"] | _nibbles(q["ao"], 2) << 8
+    out[:, 2] = _nibbles(q["sun"], 4) | (_nibbles(q["blocklight"], 4) << 16)
+    return out
+
+
+def _nibbles(values: np.ndarray, bits: int) -> np.ndarray:
+    return sum(values[:, i] << (bits * i) for i in range(4)).astype(np.uint32)
+
+
+def unpack_quads(packed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The inverse of `pack_quads`: (lit quad records, flip flags)."""
+    w0, w1, w2 = (packed[:, i].astype(np.int64) for i in range(3))
+    quads = np.zeros(len(packed), LIT_QUAD_DTYPE)
+    quads["x"], quads["y"], quads["z"] = w0 & 31, (w0 >> 5) & 31, (w0 >> 10) & 31
+    quads["face"] = (w0 >> 15) & 7
+    quads["du"], quads["dv"] = ((w0 >> 18) & 31) + 1, ((w0 >> 23) & 31) + 1
+    quads["block"] = w1 & 255
+    for i in range(4):
+        quads["ao"][:, i] = (w1 >> (8 + 2 * i)) & 3
+        quads["sun"][:, i] = (w2 >> (4 * i)) & 15
+        quads["blocklight"][:, i] = (w2 >> (16 + 4 * i)) & 15
+    return quads, ((w0 >> 28) & 1).astype(bool)

@@ -1,0 +1,265 @@
+"""The World: an unbounded grid of chunks with blocks, light and a sky heightmap.
+
+Every write goes through `set_region`, which stores the blocks, updates the
+heightmap, relights only the window the change can reach (see
+`voxedit.world.lighting`), bumps the version of every chunk whose mesh is now
+out of date and tells the listeners which ones they are.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable
+
+import numpy as np
+
+from voxedit.blocks import OPAQUE, resolve
+from voxedit.kernels.gather import gather_padded
+from voxedit.kernels.meshing import mesh_padded
+from voxedit.meshing import as_quads, method_code, validate_voxels
+from voxedit.world import lighting
+from voxedit.world.chunk import (
+    CHUNK_SIZE,
+    DARK,
+    SKY_LIGHT,
+    WORLD_HEIGHT,
+    Chunk,
+    chunk_of,
+    chunk_range,
+    uniform_array,
+)
+
+ChunkKey = tuple[int, int, int]
+ChangeListener = Callable[[set[ChunkKey]], None]
+
+_NEIGHBOUR_OFFSETS = [(dx, dy, dz) for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)]
+
+
+class World:
+    """All voxels of a world: 256 high (y in [0, 256)), unbounded in x and z.
+
+    A chunk that was never written is air under open sky and is not stored.
+    """
+
+    height = WORLD_HEIGHT
+
+    def __init__(self) -> None:
+        self._chunks: dict[ChunkKey, Chunk] = {}
+        self._heights: dict[tuple[int, int], np.ndarray] = {}
+        self._listeners: list[ChangeListener] = []
+
+    # ----------------------------------------------------------------- chunks
+    def chunk(self, key: ChunkKey) -> Chunk | None:
+        """The stored chunk at `key`, or None where it is still untouched air."""
+        return self._chunks.get(key)
+
+    def chunk_keys(self) -> list[ChunkKey]:
+        """Keys of every stored chunk."""
+        return list(self._chunks)
+
+    def chunk_version(self, key: ChunkKey) -> int:
+        """How many times the chunk's mesh went out of date; 0 for an untouched one."""
+        chunk = self._chunks.get(key)
+        return 0 if chunk is None else chunk.version
+
+    def _chunk_for_write(self, key: ChunkKey) -> Chunk:
+        chunk = self._chunks.get(key)
+        if chunk is None:
+            chunk = self._chunks[key] = Chunk()
+        return chunk
+
+    def _layer_view(self, key: ChunkKey, layer: str) -> np.ndarray:
+        """The 32³ cells of a chunk's layer, with the virtual ones outside the world."""
+        cy = key[1]
+        if cy < 0:
+            return uniform_array(0 if layer == "blocks" else DARK)
+        if cy * CHUNK_SIZE >= WORLD_HEIGHT:
+            return uniform_array(0 if layer == "blocks" else SKY_LIGHT)
+        chunk = self._chunks.get(key)
+        if chunk is None:
+            return uniform_array(0 if layer == "blocks" else SKY_LIGHT)
+        return getattr(chunk, layer).view()
+
+    # -------------------------------------------------------------- listeners
+    def add_listener(self, listener: ChangeListener) -> None:
+        """Call `listener(chunks)` after each change with the keys whose meshes changed."""
+        self._listeners.append(listener)
+
+    def remove_listener(self, listener: ChangeListener) -> None:
+        self._listeners.remove(listener)
+
+    # ----------------------------------------------------------------- voxels
+    def get_voxel(self, x: int, y: int, z: int) -> int:
+        """The block id at (x, y, z); ValueError for y outside [0, 256)."""
+        _check_y(y, y + 1)
+        key = chunk_of(x, y, z)
+        return int(self._layer_view(key, "blocks")[x % CHUNK_SIZE, y % CHUNK_SIZE, z % CHUNK_SIZE])
+
+    def set_voxel(self, x: int, y: int, z: int, block: int | str) -> set[ChunkKey]:
+        """Put `block` (an id or a name) at (x, y, z); returns the chunks to remesh."""
+        block_id = resolve(block)
+        return self.set_region((x, y, z), np.full((1, 1, 1), block_id, np.uint8))
+
+    def get_region(self, lo: Iterable[int], hi: Iterable[int]) -> np.ndarray:
+        """The blocks of the box [lo, hi) as a new uint8 array indexed [x, y, z]."""
+        lo, hi = _box(lo, hi)
+        _check_y(lo[1], hi[1])
+        return self.gather(lo, hi, "blocks")
+
+    def set_region(self, lo: Iterable[int], blocks: np.ndarray) -> set[ChunkKey]:
+        """Write a box of blocks with its low corner at `lo`; relight and report.
+
+        Returns the keys of every chunk whose mesh must be rebuilt: the ones
+        written and the neighbours whose border faces, AO or light changed.
+        Nothing changes when the box leaves the world or holds unknown ids.
+        """
+        blocks = validate_voxels(blocks, max_side=1 << 20)
+        lo, hi = _box(lo, tuple(a + s for a, s in zip(lo, blocks.shape)))
+        _check_y(lo[1], hi[1])
+        if blocks.size == 0:
+            return set()
+        old = self.gather(lo, hi, "blocks")
+        self.scatter(lo, blocks, "blocks")
+        written = lighting.relight_after_edit(self, lo, hi, old, blocks)
+        return self._mark_changed(lo, hi, written)
+
+    def _mark_changed(self, lo, hi, light_box) -> set[ChunkKey]:
+        """Bump and report every chunk whose cells or one-cell border changed."""
+        boxes = [(lo, hi)] + ([light_box] if light_box is not None else [])
+        keys: set[ChunkKey] = set()
+        for a, b in boxes:
+            grown_lo = (a[0] - 1, max(0, a[1] - 1), a[2] - 1)
+            grown_hi = (b[0] + 1, min(WORLD_HEIGHT, b[1] + 1), b[2] + 1)
+            rx, ry, rz = chunk_range(grown_lo, grown_hi)
+            keys.update((cx, cy, cz) for cx in rx for cy in ry for cz in rz)
+        for key in keys:
+            self._chunk_for_write(key).version += 1
+        for listener in list(self._listeners):
+            listener(keys)
+        return keys
+
+    # ------------------------------------------------------------------ light
+    def sunlight(self, x: int, y: int, z: int) -> int:
+        """Sun level 0..15 at (x, y, z)."""
+        return self._light_byte(x, y, z) >> 4
+
+    def blocklight(self, x: int, y: int, z: int) -> int:
+        """Block (torch) light level 0..15 at (x, y, z)."""
+        return self._light_byte(x, y, z) & 15
+
+    def _light_byte(self, x: int, y: int, z: int) -> int:
+        _check_y(y, y + 1)
+        key = chunk_of(x, y, z)
+        return int(self._layer_view(key, "light")[x % CHUNK_SIZE, y % CHUNK_SIZE, z % CHUNK_SIZE])
+
+    def get_light_region(self, lo: Iterable[int], hi: Iterable[int]) -> tuple[np.ndarray, np.ndarray]:
+        """(sun, block light) of the box [lo, hi), each a uint8 array indexed [x, y, z]."""
+        lo, hi = _box(lo, hi)
+        _check_y(lo[1], hi[1])
+        light = self.gather(lo, hi, "light")
+        return light >> 4, light & 15
+
+    # ---------------------------------------------------------- bulk copying
+    def gather(self, lo, hi, layer: str) -> np.ndarray:
+        """Copy a layer of the box [lo, hi) out of the chunks; y may leave the
+        world, where cells read as air, dark below and open sky above."""
+        out = np.empty(tuple(b - a for a, b in zip(lo, hi)), np.uint8)
+        for key, src, dst in _pieces(lo, hi):
+            out[dst] = self._layer_view(key, layer)[src]
+        return out
+
+    def scatter(self, lo, values: np.ndarray, layer: str) -> None:
+        """Write a layer of the box at `lo` into the chunks (inside the world only)."""
+        hi = tuple(a + s for a, s in zip(lo, values.shape))
+        for key, src, dst in _pieces(lo, hi):
+            if 0 <= key[1] * CHUNK_SIZE < WORLD_HEIGHT:
+                stored = getattr(self._chunk_for_write(key), layer)
+                piece = values[dst]
+                if stored.uniform and piece.size == CHUNK_SIZE**3:
+                    stored.array = piece.copy()
+                else:
+                    stored.writable()[src] = piece
+                stored.compact()
+
+    # -------------------------------------------------------------- heightmap
+    def heights(self, lo_xz: tuple[int, int], hi_xz: tuple[int, int]) -> np.ndarray:
+        """Per column of [lo, hi) in x and z: one above the highest opaque cell (0: none)."""
+        (x0, z0), (x1, z1) = lo_xz, hi_xz
+        out = np.zeros((x1 - x0, z1 - z0), np.int16)
+        for key, src, dst in _pieces((x0, 0, z0), (x1, 1, z1)):
+            column = self._heights.get((key[0], key[2]))
+            if column is not None:
+                out[dst[0], dst[2]] = column[src[0], src[2]]
+        return out
+
+    def set_heights(self, lo_xz: tuple[int, int], values: np.ndarray) -> None:
+        x0, z0 = lo_xz
+        hi = (x0 + values.shape[0], 1, z0 + values.shape[1])
+        for key, src, dst in _pieces((x0, 0, z0), hi):
+            column = self._heights.setdefault((key[0], key[2]), np.zeros((CHUNK_SIZE,) * 2, np.int16))
+            column[src[0], src[2]] = values[dst[0], dst[2]]
+
+    # ---------------------------------------------------------------- meshing
+    def padded_chunk(self, cx: int, cy: int, cz: int) -> tuple[np.ndarray, np.ndarray]:
+        """Blocks and light of a chunk plus its one-cell border: 34³ arrays each."""
+        side = CHUNK_SIZE + 2
+        keys = [(cx + dx, cy + dy, cz + dz) for dx, dy, dz in _NEIGHBOUR_OFFSETS]
+        blocks = gather_padded(tuple(self._layer_view(k, "blocks") for k in keys), np.empty((side,) * 3, np.uint8))
+        light = gather_padded(tuple(self._layer_view(k, "light") for k in keys), np.empty((side,) * 3, np.uint8))
+        return blocks, light
+
+    def mesh_chunk(self, cx: int, cy: int, cz: int, method: str = "greedy") -> np.ndarray:
+        """Quads of one chunk in chunk-local coordinates, with per-corner light.
+
+        The records are those of `voxedit.meshing.mesh_voxels` plus `sun` and
+        `blocklight` (4 corners each): the smooth light of the corner, the
+        rounded mean of the open cells among the four around it in front of
+        the face (the diagonal only when one of the two sides is open).
+        Neighbouring chunks are read for culling, AO and light.
+        """
+        code = method_code(method)
+        if not 0 <= cy < WORLD_HEIGHT // CHUNK_SIZE:
+            raise ValueError(f"chunk y {cy} is outside the world (0..{WORLD_HEIGHT // CHUNK_SIZE - 1})")
+        blocks, light = self.padded_chunk(cx, cy, cz)
+        return as_quads(mesh_padded(blocks, light, OPAQUE, code, True))
+
+    # ------------------------------------------------------------ statistics
+    def memory_stats(self) -> dict[str, int]:
+        """Chunks stored, how many hold arrays, and bytes of cell data."""
+        chunks = self._chunks.values()
+        return {
+            "chunks": len(self._chunks),
+            "array_layers": sum((not c.blocks.uniform) + (not c.light.uniform) for c in chunks),
+            "bytes": sum(c.nbytes for c in chunks),
+        }
+
+
+def _box(lo, hi) -> tuple[tuple[int, int, int], tuple[int, int, int]]:
+    try:
+        lo = tuple(int(v) for v in lo)
+        hi = tuple(int(v) for v in hi)
+    except (TypeError, ValueError):
+        raise ValueError(f"a box corner must be three integers, got {lo!r}, {hi!r}") from None
+    if len(lo) != 3 or len(hi) != 3 or any(b < a for a, b in zip(lo, hi)):
+        raise ValueError(f"bad box {lo} .. {hi}")
+    return lo, hi
+
+
+def _check_y(y0: int, y1: int) -> None:
+    if y0 < 0 or y1 > WORLD_HEIGHT:
+        raise ValueError(f"y range [{y0}, {y1}) leaves the world [0, {WORLD_HEIGHT})")
+
+
+def _pieces(lo, hi):
+    """(chunk key, slice inside the chunk, slice inside the box) for each chunk the box overlaps."""
+    rx, ry, rz = chunk_range(lo, hi)
+    for cx in rx:
+        for cy in ry:
+            for cz in rz:
+                key = (cx, cy, cz)
+                src, dst = [], []
+                for axis, c in enumerate(key):
+                    start = max(lo[axis], c * CHUNK_SIZE)
+                    stop = min(hi[axis], (c + 1) * CHUNK_SIZE)
+                    src.append(slice(start - c * CHUNK_SIZE, stop - c * CHUNK_SIZE))
+                    dst.append(slice(start - lo[axis], stop - lo[axis]))
+                yield key, tuple(src), tuple(dst)

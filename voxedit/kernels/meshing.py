@@ -26,19 +26,15 @@ LIGHT_COLUMNS = 19
 _ONE = np.uint64(1)
 
 
-@njit(cache=True, nogil=True, inline="always")
-def _bit(value, shift):
-    return np.uint64(value) << np.uint64(shift)
-
-
 @njit(cache=True, nogil=True)
 def _column_masks(padded, opaque):
-    """Per-cell opacity, and non-air and opaque words per padded (x, y) column
-    over the box's z range.
+    """Per-cell opacity, and per padded (x, y) column words over the box's z range:
+    non-air cells, opaque cells, and cells equal to their +X, +Y and +Z neighbour.
 
-    The z border cells are kept apart in `pad_lo`/`pad_hi` (bit 0 opaque,
-    bit 1 non-air) so that a box side may use all 64 bits. The table lookup
-    runs as its own flat pass so that the bit-packing loop has no gather.
+    The z border cells are kept apart (`pad_lo`: bit 0 opaque, bit 1 equal to
+    the first cell; `pad_hi`: opaque) so that a box side may use all 64 bits.
+    The table lookup runs as its own flat pass so that the bit-packing loop,
+    plain compares, vectorises.
     """
     nx, ny, nz2 = padded.shape
     nz = nz2 - 2
@@ -47,45 +43,55 @@ def _column_masks(padded, opaque):
     for i in range(flat.size):
         cells[i] = opaque[flat[i]]
     cells3 = cells.reshape(padded.shape)
-    nonair = np.zeros((nx, ny), np.uint64)
-    solid = np.zeros((nx, ny), np.uint64)
+    words = np.zeros((5, nx, ny), np.uint64)  # non-air, opaque, same as +X, +Y, +Z
     pad_lo = np.zeros((nx, ny), np.uint8)
     pad_hi = np.zeros((nx, ny), np.uint8)
     for x in range(nx):
         for y in range(ny):
             row = padded[x, y]
+            next_x = padded[min(x + 1, nx - 1), y]
+            next_y = padded[x, min(y + 1, ny - 1)]
             opaque_row = cells3[x, y]
             n = np.uint64(0)
             o = np.uint64(0)
+            ex = np.uint64(0)
+            ey = np.uint64(0)
+            ez = np.uint64(0)
             for z in range(nz):
-                n |= np.uint64(row[z + 1] != 0) << np.uint64(z)
-                o |= np.uint64(opaque_row[z + 1]) << np.uint64(z)
-            nonair[x, y] = n
-            solid[x, y] = o
-            pad_lo[x, y] = opaque_row[0] | (2 if row[0] != 0 else 0)
-            pad_hi[x, y] = opaque_row[nz + 1] | (2 if row[nz + 1] != 0 else 0)
-    return nonair, solid, pad_lo, pad_hi, cells
+                shift = np.uint64(z)
+                n |= np.uint64(row[z + 1] != 0) << shift
+                o |= np.uint64(opaque_row[z + 1]) << shift
+                ex |= np.uint64(row[z + 1] == next_x[z + 1]) << shift
+                ey |= np.uint64(row[z + 1] == next_y[z + 1]) << shift
+                ez |= np.uint64(row[z + 1] == row[z + 2]) << shift
+            words[0, x, y] = n
+            words[1, x, y] = o
+            words[2, x, y] = ex
+            words[3, x, y] = ey
+            words[4, x, y] = ez
+            pad_lo[x, y] = opaque_row[0] | (2 if row[1] == row[0] else 0)
+            pad_hi[x, y] = opaque_row[nz + 1]
+    return words, pad_lo, pad_hi, cells
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _neighbour_words(face, x, y, nonair, solid, pad_lo, pad_hi, nz):
-    """The (non-air, opaque) words of the cells in front of column (x, y) for `face`."""
+def _hidden_words(face, x, y, words, pad_lo, pad_hi, nz):
+    """Bits z of column (x, y) whose `face` is hidden: the cell in front is
+    opaque, or is the same block (so no faces inside a body of water)."""
+    solid = words[1]
     if face == 0:
-        return nonair[x + 1, y], solid[x + 1, y]
+        return solid[x + 1, y] | words[2, x, y]
     if face == 1:
-        return nonair[x - 1, y], solid[x - 1, y]
+        return solid[x - 1, y] | words[2, x - 1, y]
     if face == 2:
-        return nonair[x, y + 1], solid[x, y + 1]
+        return solid[x, y + 1] | words[3, x, y]
     if face == 3:
-        return nonair[x, y - 1], solid[x, y - 1]
+        return solid[x, y - 1] | words[3, x, y - 1]
     top = np.uint64(nz - 1)
     if face == 4:
-        n = (nonair[x, y] >> _ONE) | (_bit(pad_hi[x, y] >> 1, 0) << top)
-        o = (solid[x, y] >> _ONE) | (_bit(pad_hi[x, y] & 1, 0) << top)
-        return n, o
-    n = (nonair[x, y] << _ONE) | _bit(pad_lo[x, y] >> 1, 0)
-    o = (solid[x, y] << _ONE) | _bit(pad_lo[x, y] & 1, 0)
-    return n, o
+        return (solid[x, y] >> _ONE) | (np.uint64(pad_hi[x, y]) << top) | words[4, x, y]
+    lo = np.uint64(pad_lo[x, y])
+    return (solid[x, y] << _ONE) | (lo & _ONE) | (words[4, x, y] << _ONE) | (lo >> _ONE)
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -153,33 +159,19 @@ def _popcount(w):
 
 
 @njit(cache=True, nogil=True)
-def _visible_words(face, nonair, solid, pad_lo, pad_hi, flat, method, sx, sy, nz):
+def _visible_words(face, words, pad_lo, pad_hi, method, nz):
     """Per interior column (x, y), the bits z whose `face` is emitted."""
-    nx = nonair.shape[0] - 2
-    ny = nonair.shape[1] - 2
+    nx = words.shape[1] - 2
+    ny = words.shape[2] - 2
     full = (_ONE << np.uint64(nz)) - _ONE if nz < 64 else ~np.uint64(0)
     out = np.zeros((nx, ny), np.uint64)
-    normal = (sx, -sx, sy, -sy, 1, -1)[face]
     for x in range(nx):
         for y in range(ny):
-            own = nonair[x + 1, y + 1]
-            if own == 0:
-                continue
-            if method == NAIVE:
+            own = words[0, x + 1, y + 1]
+            if method == NAIVE or own == 0:
                 out[x, y] = own
-                continue
-            n_nonair, n_solid = _neighbour_words(face, x + 1, y + 1, nonair, solid, pad_lo, pad_hi, nz)
-            vis = own & ~n_solid & full
-            # a see-through neighbour hides the face only when it is the same block
-            same_check = vis & n_nonair
-            base = (x + 1) * sx + (y + 1) * sy + 1
-            while same_check:
-                z = np.int64(trailing_zeros(same_check))
-                same_check &= same_check - _ONE
-                c = base + z
-                if flat[c] == flat[c + normal]:
-                    vis &= ~(_ONE << np.uint64(z))
-            out[x, y] = vis
+            else:
+                out[x, y] = own & ~_hidden_words(face, x + 1, y + 1, words, pad_lo, pad_hi, nz) & full
     return out
 
 
@@ -194,14 +186,14 @@ def mesh_padded(padded, light, opaque, method, with_light):
     """
     nx2, ny2, nz2 = padded.shape
     nx, ny, nz = nx2 - 2, ny2 - 2, nz2 - 2
-    nonair, solid, pad_lo, pad_hi, cells = _column_masks(padded, opaque)
+    masks, pad_lo, pad_hi, cells = _column_masks(padded, opaque)
     sx, sy = ny2 * nz2, nz2
     flat = padded.ravel()
     lflat = light.ravel()
     words = np.zeros((6, nx, ny), np.uint64)
     total = 0
     for face in range(6):
-        words[face] = _visible_words(face, nonair, solid, pad_lo, pad_hi, flat, method, sx, sy, nz)
+        words[face] = _visible_words(face, masks, pad_lo, pad_hi, method, nz)
         for x in range(nx):
             for y in range(ny):
                 total += _popcount(words[face, x, y])

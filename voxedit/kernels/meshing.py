@@ -201,6 +201,7 @@ def mesh_padded(padded, light, opaque, method, with_light):
     size = max(nx, ny, nz)
     rows = np.zeros((size, size), np.uint64)
     keys = np.empty((size, size), np.int64)
+    same = np.zeros((2, size), np.uint64)
     count = 0
     for face in range(6):
         _slice_rows(words[face], face, rows)
@@ -208,7 +209,8 @@ def mesh_padded(padded, light, opaque, method, with_light):
         for s in range(ns):
             if _any(rows[s]):
                 _slice_keys(rows[s], s, face, flat, cells, lflat, with_light, sx, sy, keys)
-                count = _emit_quads(rows[s], keys, s, face, method == GREEDY, out, count)
+                _same_key_words(rows[s], keys, same)
+                count = _emit_quads(rows[s], keys, same, s, face, method == GREEDY, out, count)
     return out[:count]
 
 
@@ -290,38 +292,57 @@ def _slice_keys(rows, s, face, flat, solid, lflat, with_light, sx, sy, keys):
 
 
 @njit(cache=True, nogil=True)
-def _emit_quads(rows, keys, s, face, merge, out, count):
+def _same_key_words(rows, keys, same):
+    """same[0, u] bit v: face (u, v) matches (u, v - 1); same[1, u] bit v: it matches (u - 1, v).
+
+    With these the greedy scan extends runs by word operations instead of
+    comparing keys cell by cell.
+    """
+    for u in range(rows.shape[0]):
+        w = rows[u]
+        along = np.uint64(0)
+        across = np.uint64(0)
+        above = rows[u - 1] if u > 0 else np.uint64(0)
+        while w:
+            v = np.int64(trailing_zeros(w))
+            w &= w - _ONE
+            bit = _ONE << np.uint64(v)
+            if v > 0 and (rows[u] >> np.uint64(v - 1)) & _ONE and keys[u, v - 1] == keys[u, v]:
+                along |= bit
+            if above & bit and keys[u - 1, v] == keys[u, v]:
+                across |= bit
+        same[0, u] = along
+        same[1, u] = across
+
+
+@njit(cache=True, nogil=True)
+def _emit_quads(rows, keys, same, s, face, merge, out, count):
     """Classic greedy scan of one slice over its set bits: lowest v first, the
-    widest run along v, then extended along u while the whole run matches."""
-    nu, nv = keys.shape
+    widest run along v, then extended along u while the whole run matches.
+
+    A run continues along v through unconsumed faces equal to their left
+    neighbour, and a row below joins when the whole run is unconsumed and
+    equal to the row above it; `same` holds those equalities as words.
+    """
+    nu = rows.shape[0]
     axis = face // 2
     for u in range(nu):
         while rows[u]:
             v0 = np.int64(trailing_zeros(rows[u]))
-            key = keys[u, v0]
-            v1 = v0 + 1
+            width = 1
             if merge:
-                while v1 < nv and (rows[u] >> np.uint64(v1)) & _ONE and keys[u, v1] == key:
-                    v1 += 1
-            width = v1 - v0
+                joins = (rows[u] & same[0, u]) >> np.uint64(v0 + 1) if v0 < 63 else np.uint64(0)
+                width += np.int64(trailing_zeros(~joins)) if ~joins else 64 - v0 - 1
             run = (((_ONE << np.uint64(width)) - _ONE) if width < 64 else ~np.uint64(0)) << np.uint64(v0)
             u1 = u + 1
             if merge:
-                while u1 < nu and (rows[u1] & run) == run and _same_keys(keys, u1, v0, v1, key):
+                while u1 < nu and (rows[u1] & same[1, u1] & run) == run:
                     u1 += 1
             for uu in range(u, u1):
                 rows[uu] &= ~run
-            _write_quad(out, count, axis, face, s, u, v0, u1 - u, width, key)
+            _write_quad(out, count, axis, face, s, u, v0, u1 - u, width, keys[u, v0])
             count += 1
     return count
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _same_keys(keys, u, v0, v1, key):
-    for v in range(v0, v1):
-        if keys[u, v] != key:
-            return False
-    return True
 
 
 @njit(cache=True, nogil=True, inline="always")

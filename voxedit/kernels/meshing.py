@@ -209,7 +209,8 @@ def mesh_padded(padded, light, opaque, method, with_light):
         for s in range(ns):
             if _any(rows[s]):
                 _slice_keys(rows[s], s, face, flat, cells, lflat, with_light, sx, sy, keys)
-                _same_key_words(rows[s], keys, same)
+                if method == GREEDY:
+                    _same_key_words(rows[s], keys, same)
                 count = _emit_quads(rows[s], keys, same, s, face, method == GREEDY, out, count)
     return out[:count]
 
@@ -332,7 +333,7 @@ def _emit_quads(rows, keys, same, s, face, merge, out, count):
             width = 1
             if merge:
                 joins = (rows[u] & same[0, u]) >> np.uint64(v0 + 1) if v0 < 63 else np.uint64(0)
-                width += np.int64(trailing_zeros(~joins)) if ~joins else 64 - v0 - 1
+                width += np.int64(trailing_zeros(~joins))  # joins' top bit is clear, so ~joins != 0
             run = (((_ONE << np.uint64(width)) - _ONE) if width < 64 else ~np.uint64(0)) << np.uint64(v0)
             u1 = u + 1
             if merge:

@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from voxedit.blocks import OPAQUE, block_count
-from voxedit.kernels.meshing import CULLED, GREEDY, NAIVE, mesh_padded
+from voxedit.kernels.meshing import CULLED, GREEDY, NAIVE, mesh_padded, padded_shape
 
 MAX_SIDE = 64
 METHODS = {"naive": NAIVE, "culled": CULLED, "greedy": GREEDY}
@@ -68,9 +68,10 @@ def mesh_voxels(voxels: np.ndarray, method: str = "greedy") -> np.ndarray:
     """
     code = method_code(method)
     voxels = validate_voxels(voxels)
-    padded = np.zeros(tuple(s + 2 for s in voxels.shape), np.uint8)
-    padded[1:-1, 1:-1, 1:-1] = voxels
-    return as_quads(mesh_padded(padded, _NO_LIGHT, OPAQUE, code, False))
+    nx, ny, nz = voxels.shape
+    padded = np.zeros(padded_shape(voxels.shape), np.uint8)
+    padded[1 : nx + 1, 1 : ny + 1, 1 : nz + 1] = voxels
+    return as_quads(mesh_padded(padded, _NO_LIGHT, nz, OPAQUE, code, False))
 
 
 def validate_voxels(voxels: np.ndarray, max_side: int = MAX_SIDE) -> np.ndarray:

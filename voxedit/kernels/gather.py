@@ -11,8 +11,9 @@ from numba import njit
 
 @njit(cache=True, nogil=True)
 def gather_padded(sources, out):
-    """Fill `out` (side n + 2) from `sources`, 27 arrays of side n ordered
-    (dx, dy, dz) in -1..1, x slowest: out[p] is cell p - 1 of the middle one."""
+    """Fill `out` (side n + 2, z rows possibly longer) from `sources`, 27 arrays
+    of side n ordered (dx, dy, dz) in -1..1, x slowest: out[p] is cell p - 1
+    of the middle one."""
     n = sources[13].shape[0]
     side = n + 2
     for px in range(side):

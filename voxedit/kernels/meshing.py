@@ -26,18 +26,45 @@ LIGHT_COLUMNS = 19
 _ONE = np.uint64(1)
 
 
+def padded_shape(shape):
+    """The array shape that holds a box of `shape` plus its one-cell border,
+    z rows rounded up to whole 64-bit words for `_column_masks`."""
+    nx, ny, nz = shape
+    return (nx + 2, ny + 2, (nz + 2 + 7) // 8 * 8)
+
+
+_LOW7 = np.uint64(0x7F7F7F7F7F7F7F7F)
+_GATHER_LOW_BITS = np.uint64(0x0102040810204080)
+_BYTE = np.uint64(0xFF)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _nonzero_bytes(w):
+    """Bit i set where byte i of `w` is not zero (SWAR: eight cells per operation)."""
+    high = (((w & _LOW7) + _LOW7) | w) & ~_LOW7
+    return ((high >> np.uint64(7)) * _GATHER_LOW_BITS) >> np.uint64(56)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _place(bits, k):
+    """Move the 8 bits of byte word k to bit positions z = 8 k - 1 .. 8 k + 6 (byte 0 is the border)."""
+    if k == 0:
+        return bits >> _ONE
+    return bits << np.uint64(8 * k - 1) if 8 * k - 1 < 64 else np.uint64(0)
+
+
 @njit(cache=True, nogil=True)
-def _column_masks(padded, opaque):
+def _column_masks(padded, opaque, nz):
     """Per-cell opacity, and per padded (x, y) column words over the box's z range:
     non-air cells, opaque cells, and cells equal to their +X, +Y and +Z neighbour.
 
-    The z border cells are kept apart (`pad_lo`: bit 0 opaque, bit 1 equal to
-    the first cell; `pad_hi`: opaque) so that a box side may use all 64 bits.
-    The table lookup runs as its own flat pass so that the bit-packing loop,
-    plain compares, vectorises.
+    `padded` rows are a multiple of 8 bytes long (cells beyond z = nz + 1 are
+    ignored), so each row is read as 64-bit words and eight cells are tested
+    at once. The z border cells are kept apart (`pad_lo`: bit 0 opaque, bit 1
+    equal to the first cell; `pad_hi`: opaque) so that a box side may use all
+    64 bits.
     """
-    nx, ny, nz2 = padded.shape
-    nz = nz2 - 2
+    nx, ny, nzp = padded.shape
     flat = padded.ravel()
     cells = np.empty(flat.size, np.uint8)
     for i in range(flat.size):
@@ -46,31 +73,39 @@ def _column_masks(padded, opaque):
     words = np.zeros((5, nx, ny), np.uint64)  # non-air, opaque, same as +X, +Y, +Z
     pad_lo = np.zeros((nx, ny), np.uint8)
     pad_hi = np.zeros((nx, ny), np.uint8)
+    full = (_ONE << np.uint64(nz)) - _ONE if nz < 64 else ~np.uint64(0)
+    n_words = (nz + 2 + 7) // 8
+    row_words = padded.view(np.uint64)
+    opaque_words = cells3.view(np.uint64)
+    last = nzp // 8 - 1
     for x in range(nx):
+        x1 = min(x + 1, nx - 1)
         for y in range(ny):
-            row = padded[x, y]
-            next_x = padded[min(x + 1, nx - 1), y]
-            next_y = padded[x, min(y + 1, ny - 1)]
-            opaque_row = cells3[x, y]
+            y1 = min(y + 1, ny - 1)
             n = np.uint64(0)
             o = np.uint64(0)
+            for k in range(n_words):
+                n |= _place(_nonzero_bytes(row_words[x, y, k]), k)
+                o |= _place((opaque_words[x, y, k] * _GATHER_LOW_BITS) >> np.uint64(56), k)
             ex = np.uint64(0)
             ey = np.uint64(0)
             ez = np.uint64(0)
-            for z in range(nz):
-                shift = np.uint64(z)
-                n |= np.uint64(row[z + 1] != 0) << shift
-                o |= np.uint64(opaque_row[z + 1]) << shift
-                ex |= np.uint64(row[z + 1] == next_x[z + 1]) << shift
-                ey |= np.uint64(row[z + 1] == next_y[z + 1]) << shift
-                ez |= np.uint64(row[z + 1] == row[z + 2]) << shift
-            words[0, x, y] = n
-            words[1, x, y] = o
-            words[2, x, y] = ex
-            words[3, x, y] = ey
-            words[4, x, y] = ez
-            pad_lo[x, y] = opaque_row[0] | (2 if row[1] == row[0] else 0)
-            pad_hi[x, y] = opaque_row[nz + 1]
+            # only a see-through cell can equal a neighbour that does not already hide it
+            if n & ~o & full:
+                for k in range(n_words):
+                    w = row_words[x, y, k]
+                    following = row_words[x, y, k + 1] if k < last else np.uint64(0)
+                    shifted = (w >> np.uint64(8)) | (following << np.uint64(56))
+                    ex |= _place(~_nonzero_bytes(w ^ row_words[x1, y, k]) & _BYTE, k)
+                    ey |= _place(~_nonzero_bytes(w ^ row_words[x, y1, k]) & _BYTE, k)
+                    ez |= _place(~_nonzero_bytes(w ^ shifted) & _BYTE, k)
+            words[0, x, y] = n & full
+            words[1, x, y] = o & full
+            words[2, x, y] = ex & full
+            words[3, x, y] = ey & full
+            words[4, x, y] = ez & full
+            pad_lo[x, y] = cells3[x, y, 0] | (2 if padded[x, y, 1] == padded[x, y, 0] else 0)
+            pad_hi[x, y] = cells3[x, y, nz + 1]
     return words, pad_lo, pad_hi, cells
 
 
@@ -176,18 +211,20 @@ def _visible_words(face, words, pad_lo, pad_hi, method, nz):
 
 
 @njit(cache=True, nogil=True)
-def mesh_padded(padded, light, opaque, method, with_light):
+def mesh_padded(padded, light, nz, opaque, method, with_light):
     """Mesh the interior of `padded` (and read `light`, same shape, when `with_light`).
 
-    Returns an int16 array, one row per quad (see the module docstring).
+    `padded` is laid out by `padded_shape`: the box sits at [1, n + 1) on
+    each axis, and z rows run on to a multiple of 8 bytes; `nz` is the box's
+    real depth. Returns an int16 array, one row per quad (see the module docstring).
     Each face direction is laid out as slices s along its normal with rows u
     and bits v (X faces: x, y, z; Y faces: y, x, z; Z faces: z, x, y), and
     keys are computed one slice at a time into a small reused grid.
     """
-    nx2, ny2, nz2 = padded.shape
-    nx, ny, nz = nx2 - 2, ny2 - 2, nz2 - 2
-    masks, pad_lo, pad_hi, cells = _column_masks(padded, opaque)
-    sx, sy = ny2 * nz2, nz2
+    nx2, ny2, nzp = padded.shape
+    nx, ny = nx2 - 2, ny2 - 2
+    masks, pad_lo, pad_hi, cells = _column_masks(padded, opaque, nz)
+    sx, sy = ny2 * nzp, nzp
     flat = padded.ravel()
     lflat = light.ravel()
     words = np.zeros((6, nx, ny), np.uint64)
@@ -208,9 +245,7 @@ def mesh_padded(padded, light, opaque, method, with_light):
         ns = (nx, ny, nz)[face // 2]
         for s in range(ns):
             if _any(rows[s]):
-                _slice_keys(rows[s], s, face, flat, cells, lflat, with_light, sx, sy, keys)
-                if method == GREEDY:
-                    _same_key_words(rows[s], keys, same)
+                _slice_keys(rows[s], s, face, flat, cells, lflat, with_light, sx, sy, keys, same)
                 count = _emit_quads(rows[s], keys, same, s, face, method == GREEDY, out, count)
     return out[:count]
 
@@ -244,14 +279,21 @@ def _slice_rows(words, face, rows):
 
 
 @njit(cache=True, nogil=True)
-def _slice_keys(rows, s, face, flat, solid, lflat, with_light, sx, sy, keys):
-    """keys[u, v] for every set bit of one slice: block, AO and (optionally) light."""
+def _slice_keys(rows, s, face, flat, solid, lflat, with_light, sx, sy, keys, same):
+    """keys[u, v] for every set bit of one slice (block, AO and optionally light),
+    and the same-key words for the greedy scan: same[0, u] bit v where face
+    (u, v) matches (u, v - 1), same[1, u] bit v where it matches (u - 1, v)."""
     axis = face // 2
     normal = (sx, -sx, sy, -sy, 1, -1)[face]
-    du = sy if axis == 0 else sx
-    dv = sy if axis == 2 else 1
+    du = np.uint64(sy if axis == 0 else sx)
+    dv = np.uint64(sy if axis == 2 else 1)
     for u in range(rows.shape[0]):
         w = rows[u]
+        above = rows[u - 1] if u > 0 else np.uint64(0)
+        along = np.uint64(0)
+        across = np.uint64(0)
+        previous_v = -2
+        previous_key = np.int64(-1)
         while w:
             v = np.int64(trailing_zeros(w))
             w &= w - _ONE
@@ -262,8 +304,6 @@ def _slice_keys(rows, s, face, flat, solid, lflat, with_light, sx, sy, keys):
             else:
                 c = (u + 1) * sx + (v + 1) * sy + s + 1
             f = np.uint64(c + normal)
-            du = np.uint64(du)
-            dv = np.uint64(dv)
             solid8 = (
                 solid[f - du],
                 solid[f + du],
@@ -290,28 +330,13 @@ def _slice_keys(rows, s, face, flat, solid, lflat, with_light, sx, sy, keys):
                 )
                 key |= light << 16
             keys[u, v] = key
-
-
-@njit(cache=True, nogil=True)
-def _same_key_words(rows, keys, same):
-    """same[0, u] bit v: face (u, v) matches (u, v - 1); same[1, u] bit v: it matches (u - 1, v).
-
-    With these the greedy scan extends runs by word operations instead of
-    comparing keys cell by cell.
-    """
-    for u in range(rows.shape[0]):
-        w = rows[u]
-        along = np.uint64(0)
-        across = np.uint64(0)
-        above = rows[u - 1] if u > 0 else np.uint64(0)
-        while w:
-            v = np.int64(trailing_zeros(w))
-            w &= w - _ONE
             bit = _ONE << np.uint64(v)
-            if v > 0 and (rows[u] >> np.uint64(v - 1)) & _ONE and keys[u, v - 1] == keys[u, v]:
+            if previous_v == v - 1 and previous_key == key:
                 along |= bit
-            if above & bit and keys[u - 1, v] == keys[u, v]:
+            if above & bit and keys[u - 1, v] == key:
                 across |= bit
+            previous_v = v
+            previous_key = key
         same[0, u] = along
         same[1, u] = across
 

@@ -14,7 +14,7 @@ import numpy as np
 
 from voxedit.blocks import OPAQUE, resolve
 from voxedit.kernels.gather import gather_padded
-from voxedit.kernels.meshing import mesh_padded
+from voxedit.kernels.meshing import mesh_padded, padded_shape
 from voxedit.meshing import as_quads, method_code, validate_voxels
 from voxedit.world import lighting
 from voxedit.world.chunk import (
@@ -200,11 +200,12 @@ class World:
 
     # ---------------------------------------------------------------- meshing
     def padded_chunk(self, cx: int, cy: int, cz: int) -> tuple[np.ndarray, np.ndarray]:
-        """Blocks and light of a chunk plus its one-cell border: 34³ arrays each."""
-        side = CHUNK_SIZE + 2
+        """Blocks and light of a chunk plus its one-cell border, laid out by
+        `padded_shape` (the chunk at [1, 33) on each axis)."""
+        shape = padded_shape((CHUNK_SIZE,) * 3)
         keys = [(cx + dx, cy + dy, cz + dz) for dx, dy, dz in _NEIGHBOUR_OFFSETS]
-        blocks = gather_padded(tuple(self._layer_view(k, "blocks") for k in keys), np.empty((side,) * 3, np.uint8))
-        light = gather_padded(tuple(self._layer_view(k, "light") for k in keys), np.empty((side,) * 3, np.uint8))
+        blocks = gather_padded(tuple(self._layer_view(k, "blocks") for k in keys), np.empty(shape, np.uint8))
+        light = gather_padded(tuple(self._layer_view(k, "light") for k in keys), np.empty(shape, np.uint8))
         return blocks, light
 
     def mesh_chunk(self, cx: int, cy: int, cz: int, method: str = "greedy") -> np.ndarray:
@@ -220,7 +221,7 @@ class World:
         if not 0 <= cy < WORLD_HEIGHT // CHUNK_SIZE:
             raise ValueError(f"chunk y {cy} is outside the world (0..{WORLD_HEIGHT // CHUNK_SIZE - 1})")
         blocks, light = self.padded_chunk(cx, cy, cz)
-        return as_quads(mesh_padded(blocks, light, OPAQUE, code, True))
+        return as_quads(mesh_padded(blocks, light, CHUNK_SIZE, OPAQUE, code, True))
 
     # ------------------------------------------------------------ statistics
     def memory_stats(self) -> dict[str, int]:

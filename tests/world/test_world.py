@@ -100,3 +100,13 @@ def test_listener_hears_changed_chunks():
     world.add_listener(heard.append)
     changed = world.set_voxel(3, 3, 3, TORCH)
     assert heard == [changed] and (0, 0, 0) in changed
+
+
+def test_many_mixed_chunks_keep_their_cells_when_the_pool_grows():
+    world = World()
+    rng = np.random.default_rng(9)
+    blocks = rng.choice([0, STONE, DIRT], size=(9 * 32, 32, 9 * 32)).astype(np.uint8)
+    world.set_region((0, 0, 0), blocks[:, :, :128])
+    world.set_region((0, 0, 128), blocks[:, :, 128:])  # 81 chunks: more than the pool first holds
+    np.testing.assert_array_equal(world.get_region((0, 0, 0), (288, 32, 288)), blocks)
+    assert world.memory_stats()["array_layers"] >= 81

@@ -67,7 +67,7 @@ def _column_masks(padded, opaque, nz):
     nx, ny, nzp = padded.shape
     flat = padded.ravel()
     cells = np.empty(flat.size, np.uint8)
-    for i in range(flat.size):
+    for i in range(np.uint64(flat.size)):  # unsigned: no negative-index checks
         cells[i] = opaque[flat[i]]
     cells3 = cells.reshape(padded.shape)
     words = np.zeros((5, nx, ny), np.uint64)  # non-air, opaque, same as +X, +Y, +Z

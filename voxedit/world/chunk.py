@@ -26,49 +26,80 @@ DARK = 0
 
 @cache
 def uniform_array(value: int) -> np.ndarray:
-    """A shared 32³ array filled with `value`: read it, never write it.
+    """A shared read-only 32³ array filled with `value`."""
+    array = np.full(CHUNK_SHAPE, value, np.uint8)
+    array.flags.writeable = False
+    return array
 
-    It stays flagged writeable so that kernels can take it in one tuple with
-    real chunk arrays (numba types read-only arrays differently).
+
+class ChunkPool:
+    """The arrays of every varying layer of one kind, as slots of one big array.
+
+    Kernels reach any set of chunks through this one array and a few slot
+    numbers, instead of one argument per chunk (which numba unboxes one by
+    one). Growing doubles the array; code keeps slot numbers, never views.
     """
-    return np.full(CHUNK_SHAPE, value, np.uint8)
+
+    def __init__(self, capacity: int = 64):
+        self.data = np.empty((capacity, *CHUNK_SHAPE), np.uint8)
+        self._free = list(range(capacity - 1, -1, -1))
+
+    def alloc(self) -> int:
+        if not self._free:
+            capacity = len(self.data)
+            grown = np.empty((2 * capacity, *CHUNK_SHAPE), np.uint8)
+            grown[:capacity] = self.data
+            self.data = grown
+            self._free = list(range(2 * capacity - 1, capacity - 1, -1))
+        return self._free.pop()
+
+    def release(self, slot: int) -> None:
+        self._free.append(slot)
+
+    @property
+    def slots_in_use(self) -> int:
+        return len(self.data) - len(self._free)
 
 
 class Layer:
-    """One byte per cell of a chunk, stored as a single value until it varies."""
+    """One byte per cell of a chunk, stored as a single value until it varies;
+    then its cells live in a slot of the pool."""
 
-    __slots__ = ("array", "value")
+    __slots__ = ("pool", "slot", "value")
 
-    def __init__(self, value: int = 0, array: np.ndarray | None = None):
+    def __init__(self, pool: ChunkPool, value: int = 0):
+        self.pool = pool
+        self.slot = -1
         self.value = value
-        self.array = array
 
     def view(self) -> np.ndarray:
         """The cells as a 32³ array, for reading only (uniform layers share theirs)."""
-        return uniform_array(self.value) if self.array is None else self.array
+        return uniform_array(self.value) if self.slot < 0 else self.pool.data[self.slot]
 
     def writable(self) -> np.ndarray:
         """The cells as an array that may be written, materialising it if needed."""
-        if self.array is None:
-            self.array = np.full(CHUNK_SHAPE, self.value, np.uint8)
-        return self.array
+        if self.slot < 0:
+            self.slot = self.pool.alloc()
+            self.pool.data[self.slot] = self.value
+        return self.pool.data[self.slot]
 
     def compact(self) -> None:
-        """Drop the array when every cell holds the same value."""
-        array = self.array
-        if array is not None:
+        """Give the slot back when every cell holds the same value."""
+        if self.slot >= 0:
+            array = self.pool.data[self.slot]
             first = array.flat[0]
             if not (array != first).any():
                 self.value = int(first)
-                self.array = None
+                self.pool.release(self.slot)
+                self.slot = -1
 
     @property
     def uniform(self) -> bool:
-        return self.array is None
+        return self.slot < 0
 
     @property
     def nbytes(self) -> int:
-        return 0 if self.array is None else self.array.nbytes
+        return 0 if self.slot < 0 else CHUNK_CELLS
 
 
 class Chunk:
@@ -76,9 +107,9 @@ class Chunk:
 
     __slots__ = ("blocks", "light", "version")
 
-    def __init__(self, block: int = 0, light: int = SKY_LIGHT):
-        self.blocks = Layer(block)
-        self.light = Layer(light)
+    def __init__(self, block_pool: ChunkPool, light_pool: ChunkPool, block: int = 0, light: int = SKY_LIGHT):
+        self.blocks = Layer(block_pool, block)
+        self.light = Layer(light_pool, light)
         self.version = 0
 
     @property

@@ -19,10 +19,12 @@ from voxedit.meshing import as_quads, method_code, validate_voxels
 from voxedit.world import lighting
 from voxedit.world.chunk import (
     CHUNK_SIZE,
+    CHUNKS_HIGH,
     DARK,
     SKY_LIGHT,
     WORLD_HEIGHT,
     Chunk,
+    ChunkPool,
     chunk_of,
     chunk_range,
     uniform_array,
@@ -44,6 +46,8 @@ class World:
 
     def __init__(self) -> None:
         self._chunks: dict[ChunkKey, Chunk] = {}
+        self._block_pool = ChunkPool()
+        self._light_pool = ChunkPool()
         self._heights: dict[tuple[int, int], np.ndarray] = {}
         self._listeners: list[ChangeListener] = []
 
@@ -64,7 +68,7 @@ class World:
     def _chunk_for_write(self, key: ChunkKey) -> Chunk:
         chunk = self._chunks.get(key)
         if chunk is None:
-            chunk = self._chunks[key] = Chunk()
+            chunk = self._chunks[key] = Chunk(self._block_pool, self._light_pool)
         return chunk
 
     def _layer_view(self, key: ChunkKey, layer: str) -> np.ndarray:
@@ -173,11 +177,7 @@ class World:
         for key, src, dst in _pieces(lo, hi):
             if 0 <= key[1] * CHUNK_SIZE < WORLD_HEIGHT:
                 stored = getattr(self._chunk_for_write(key), layer)
-                piece = values[dst]
-                if stored.uniform and piece.size == CHUNK_SIZE**3:
-                    stored.array = piece.copy()
-                else:
-                    stored.writable()[src] = piece
+                stored.writable()[src] = values[dst]
                 stored.compact()
 
     # -------------------------------------------------------------- heightmap
@@ -202,10 +202,21 @@ class World:
     def padded_chunk(self, cx: int, cy: int, cz: int) -> tuple[np.ndarray, np.ndarray]:
         """Blocks and light of a chunk plus its one-cell border, laid out by
         `padded_shape` (the chunk at [1, 33) on each axis)."""
+        block_slots, light_slots = np.empty(27, np.int64), np.empty(27, np.int64)
+        block_values, light_values = np.empty(27, np.uint8), np.empty(27, np.uint8)
+        for i, (dx, dy, dz) in enumerate(_NEIGHBOUR_OFFSETS):
+            y = cy + dy
+            chunk = self._chunks.get((cx + dx, y, cz + dz)) if 0 <= y < CHUNKS_HIGH else None
+            if chunk is None:
+                block_slots[i] = light_slots[i] = -1
+                block_values[i] = 0
+                light_values[i] = DARK if y < 0 else SKY_LIGHT
+            else:
+                block_slots[i], block_values[i] = chunk.blocks.slot, chunk.blocks.value
+                light_slots[i], light_values[i] = chunk.light.slot, chunk.light.value
         shape = padded_shape((CHUNK_SIZE,) * 3)
-        keys = [(cx + dx, cy + dy, cz + dz) for dx, dy, dz in _NEIGHBOUR_OFFSETS]
-        blocks = gather_padded(tuple(self._layer_view(k, "blocks") for k in keys), np.empty(shape, np.uint8))
-        light = gather_padded(tuple(self._layer_view(k, "light") for k in keys), np.empty(shape, np.uint8))
+        blocks = gather_padded(self._block_pool.data, block_slots, block_values, np.empty(shape, np.uint8))
+        light = gather_padded(self._light_pool.data, light_slots, light_values, np.empty(shape, np.uint8))
         return blocks, light
 
     def mesh_chunk(self, cx: int, cy: int, cz: int, method: str = "greedy") -> np.ndarray:

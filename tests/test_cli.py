@@ -1,5 +1,9 @@
+import json
 import subprocess
 import sys
+
+import numpy as np
+from PIL import Image
 
 from voxedit import __version__
 
@@ -12,7 +16,26 @@ def test_version_and_help():
     out = run("--version")
     assert out.returncode == 0 and __version__ in out.stdout
     out = run("--help")
-    assert out.returncode == 0 and "bench" in out.stdout
+    assert out.returncode == 0 and all(name in out.stdout for name in ("open", "render", "bench"))
+
+
+def test_render_writes_a_png_and_prints_stats(tmp_path):
+    shot = tmp_path / "shot.png"
+    out = run(
+        "render", "--out", str(shot), "--size", "200x120", "--radius", "1", "--stats", "--camera", "16,75,70,0,-20"
+    )
+    assert out.returncode == 0, out.stderr
+    stats = json.loads(out.stdout)
+    assert stats["triangles"] > 0 and stats["draw_calls"] > 0
+    assert {"chunks_visible", "chunks_culled"} <= stats.keys()
+    image = np.asarray(Image.open(shot))
+    assert image.shape == (120, 200, 3)
+    assert image[2, :, 2].mean() > image[2, :, 0].mean() + 40  # sky at the top
+
+
+def test_render_rejects_a_bad_camera():
+    out = run("render", "--out", "x.png", "--camera", "1,2,3")
+    assert out.returncode == 2 and "x,y,z,yaw,pitch" in out.stderr
 
 
 def test_bench_quick_prints_targets_beside_figures():
@@ -22,4 +45,5 @@ def test_bench_quick_prints_targets_beside_figures():
     assert any("mesh_voxels greedy+AO, terrain chunk" in line and "<= 80" in line for line in lines)
     assert any("mesh_chunk greedy+AO+light, terrain chunk" in line and "<= 150" in line for line in lines)
     assert any("torch" in line and "<= 1000" in line for line in lines)
-    assert any("terrain quads, greedy" in line for line in lines)
+    assert any("frame time, greedy meshes" in line for line in lines)
+    assert any("triangles drawn, culled meshes" in line for line in lines)

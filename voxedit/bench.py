@@ -16,14 +16,15 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from voxedit.blocks import block_id
+from voxedit.demo import hills_column, hills_world
 from voxedit.meshing import mesh_voxels
-from voxedit.world import CHUNK_SIZE, WORLD_HEIGHT, World
+from voxedit.world import CHUNK_SIZE, World
 
 
 @dataclass
 class Row:
     name: str
-    value: float
+    value: float | None
     unit: str
     target: str = ""
     met: bool | None = None
@@ -41,32 +42,6 @@ def median_us(fn: Callable[[], object], repeat: int, warmup: int = 3) -> float:
     return statistics.median(times) * 1e6
 
 
-def bench_column(origin_x: int = 0, origin_z: int = 0) -> np.ndarray:
-    """A 32 x 256 x 32 column of rolling hills: stone, dirt, grass, sea water
-    and a few caves, smooth across columns so neighbours join up."""
-    xs = np.arange(origin_x, origin_x + CHUNK_SIZE)[:, None]
-    zs = np.arange(origin_z, origin_z + CHUNK_SIZE)[None, :]
-    height = (44 + 6 * np.sin(xs / 5.0) + 5 * np.cos(zs / 4.0) + 2 * np.sin((xs + zs) / 2.3)).astype(int)[:, None, :]
-    y = np.arange(WORLD_HEIGHT)[None, :, None]
-    column = np.zeros((CHUNK_SIZE, WORLD_HEIGHT, CHUNK_SIZE), np.uint8)
-    column[y < height] = block_id("stone")
-    column[(y >= height - 4) & (y < height - 1)] = block_id("dirt")
-    column[y == height - 1] = block_id("grass")
-    column[(y >= height) & (y < 42)] = block_id("water")
-    cave = (np.sin(xs / 3.0)[:, None, :] + np.cos(y / 3.0) + np.sin(zs / 3.5)[:, None, :]) > 2.2
-    column[cave & (y > 2) & (y < height - 6)] = 0
-    return column
-
-
-def bench_world(radius: int = 1) -> World:
-    """Terrain columns around chunk column (0, 0)."""
-    world = World()
-    for cx in range(-radius, radius + 1):
-        for cz in range(-radius, radius + 1):
-            world.set_region((cx * CHUNK_SIZE, 0, cz * CHUNK_SIZE), bench_column(cx * CHUNK_SIZE, cz * CHUNK_SIZE))
-    return world
-
-
 def _row(name, value, unit, target=None, higher_is_better=False) -> Row:
     if target is None:
         return Row(name, value, unit)
@@ -75,7 +50,7 @@ def _row(name, value, unit, target=None, higher_is_better=False) -> Row:
 
 
 def core_rows(repeat: int) -> list[Row]:
-    world = bench_world()
+    world = hills_world()
     terrain_chunk = world.get_region((0, 32, 0), (32, 64, 32))
     random_chunk = (np.random.default_rng(0).random((32, 32, 32)) < 0.5).astype(np.uint8) * block_id("stone")
     samples = {
@@ -112,7 +87,7 @@ def _light_rows(world: World, repeat: int) -> list[Row]:
 
     def new_column():
         cx = next(column_x)
-        world.set_region((cx * CHUNK_SIZE, 0, 0), bench_column(cx * CHUNK_SIZE, 0))
+        world.set_region((cx * CHUNK_SIZE, 0, 0), hills_column(cx * CHUNK_SIZE, 0))
 
     rows = [Row("sunlight+blocklight for a new chunk column", median_us(new_column, max(5, repeat // 10)) / 1000, "ms")]
     spot = (16, 60, 16)
@@ -145,12 +120,36 @@ def _memory_rows(world: World) -> list[Row]:
     ]
 
 
+def render_rows(radius: int, frames: int) -> list[Row]:
+    """Frame time and triangles of a fixed view over `radius` chunk columns, greedy beside culled.
+
+    Imported late: the renderer needs wgpu, the core rows above do not.
+    """
+    from voxedit.demo import START_CAMERA, demo_world
+    from voxedit.render.gpu import adapter_summary, get_device
+    from voxedit.render.offscreen import OffscreenRenderer
+    from voxedit.render.renderer import RenderSettings
+
+    offscreen = OffscreenRenderer(demo_world(radius))
+    settings = RenderSettings(fog_chunks=radius)
+    rows = [Row(f"render: 1280x720, render distance {radius}, {adapter_summary(get_device()[0])}", None, "")]
+    for method in ("greedy", "culled"):
+        offscreen.renderer.set_mesh_method(method)
+        offscreen.frame_ms(START_CAMERA, (1280, 720), settings, 2)  # upload and warm up
+        ms = statistics.median(offscreen.frame_ms(START_CAMERA, (1280, 720), settings, frames))
+        _, stats = offscreen.render(START_CAMERA, (1280, 720), settings)
+        rows.append(Row(f"  frame time, {method} meshes", ms, "ms"))
+        rows.append(Row(f"  triangles drawn, {method} meshes", stats.triangles, "tris"))
+        rows.append(Row(f"  draw calls, {method} meshes", stats.draw_calls, "calls"))
+    return rows
+
+
 def format_table(rows: list[Row]) -> str:
     width = max(len(r.name) for r in rows)
     lines = [f"{'benchmark':<{width}}  {'median':>12}  {'unit':<8} {'target':<10} ok", "-" * (width + 40)]
     for r in rows:
         ok = "" if r.met is None else ("yes" if r.met else "NO")
-        value = f"{r.value:,.1f}" if isinstance(r.value, float) else f"{r.value:,}"
+        value = "" if r.value is None else f"{r.value:,.1f}" if isinstance(r.value, float) else f"{r.value:,}"
         lines.append(f"{r.name:<{width}}  {value:>12}  {r.unit:<8} {r.target:<10} {ok}")
     return "\n".join(lines)
 
@@ -159,8 +158,11 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="voxedit bench", description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="few repetitions, for a smoke test")
     parser.add_argument("--json", action="store_true", help="print rows as JSON")
+    parser.add_argument("--no-render", action="store_true", help="skip the rows that need a GPU adapter")
     args = parser.parse_args(argv)
     rows = core_rows(repeat=5 if args.quick else 200)
+    if not args.no_render:
+        rows += render_rows(radius=2 if args.quick else 8, frames=3 if args.quick else 20)
     print(json.dumps([asdict(r) for r in rows], indent=1) if args.json else format_table(rows))
     return 0
 

@@ -1,27 +1,111 @@
-"""The `voxedit` command line: one entry point, a subcommand per job."""
+"""The `voxedit` command line: one entry point, a subcommand per job.
+
+`voxedit` alone (or `voxedit open`) starts the editor; heavy imports (Qt,
+wgpu) happen only in the subcommand that needs them.
+"""
 
 from __future__ import annotations
 
 import argparse
+import json
+import sys
 
 from voxedit import __version__
+
+SUBCOMMANDS = ("open", "render", "bench")
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="voxedit", description="A voxel editor.")
     parser.add_argument("--version", action="version", version=f"voxedit {__version__}")
-    sub = parser.add_subparsers(dest="command")
+    sub = parser.add_subparsers(dest="command", metavar="{open,render,bench}")
+    open_ = sub.add_parser("open", help="start the editor (the default)")
+    open_.add_argument("path", nargs="?", help="a saved world to open")
+    render = sub.add_parser("render", help="render a view off-screen to a PNG")
+    render.add_argument("world", nargs="?", help="a saved world (default: the demo scene)")
+    render.add_argument("--out", required=True, help="PNG file to write")
+    render.add_argument("--size", default="1280x720", type=_size, help="WIDTHxHEIGHT (default 1280x720)")
+    render.add_argument("--seed", type=int, default=0, help="seed of the generated world")
+    render.add_argument("--camera", type=_camera, help="x,y,z,yaw,pitch (degrees)")
+    render.add_argument("--no-ao", action="store_true", help="turn ambient occlusion off")
+    render.add_argument(
+        "--overlay",
+        choices=("none", "quads", "light"),
+        default="none",
+        help="quads: each greedy quad in its own colour; light: light levels",
+    )
+    render.add_argument("--wireframe", action="store_true", help="draw triangle edges")
+    render.add_argument("--chunk-borders", action="store_true", help="mark chunk borders")
+    render.add_argument("--no-culling", action="store_true", help="draw every chunk (no frustum culling)")
+    render.add_argument("--radius", type=int, default=3, help="chunk columns around the origin to generate")
+    render.add_argument("--stats", action="store_true", help="print the frame's stats as JSON")
     bench = sub.add_parser("bench", help="benchmark the hot paths and print medians beside their targets")
     bench.add_argument("--quick", action="store_true", help="few repetitions, for a smoke test")
     bench.add_argument("--json", action="store_true", help="print rows as JSON")
+    bench.add_argument("--no-render", action="store_true", help="skip the rows that need a GPU adapter")
     return parser
 
 
+def _size(text: str) -> tuple[int, int]:
+    try:
+        width, height = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"size must be WIDTHxHEIGHT, got {text!r}") from None
+    if not (16 <= width <= 8192 and 16 <= height <= 8192):
+        raise argparse.ArgumentTypeError("width and height must be 16..8192")
+    return width, height
+
+
+def _camera(text: str) -> tuple[float, ...]:
+    try:
+        values = tuple(float(v) for v in text.split(","))
+    except ValueError:
+        values = ()
+    if len(values) != 5:
+        raise argparse.ArgumentTypeError(f"camera must be x,y,z,yaw,pitch, got {text!r}")
+    return values
+
+
 def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if not argv or (argv[0] not in SUBCOMMANDS and not argv[0].startswith("-")):
+        argv.insert(0, "open")
     args = build_parser().parse_args(argv)
     if args.command == "bench":
         from voxedit import bench
 
-        return bench.main((["--quick"] if args.quick else []) + (["--json"] if args.json else []))
-    build_parser().print_help()
+        flags = [f"--{name.replace('_', '-')}" for name in ("quick", "json", "no_render") if getattr(args, name)]
+        return bench.main(flags)
+    if args.command == "render":
+        return _render(args)
+    from voxedit.ui.app import run_editor
+
+    return run_editor(args.path)
+
+
+def _render(args) -> int:
+    from PIL import Image
+
+    from voxedit.camera import Camera
+    from voxedit.demo import START_CAMERA, demo_world
+    from voxedit.render.offscreen import OffscreenRenderer
+    from voxedit.render.renderer import RenderSettings
+
+    if args.world is not None:
+        print(f"voxedit render: reading world files comes with saving; {args.world!r} was not read", file=sys.stderr)
+        return 2
+    camera = Camera(**vars(START_CAMERA))
+    if args.camera:
+        camera.x, camera.y, camera.z, camera.yaw, camera.pitch = args.camera
+    settings = RenderSettings(
+        ao=not args.no_ao,
+        overlay=args.overlay,
+        wireframe=args.wireframe,
+        chunk_borders=args.chunk_borders,
+        frustum_culling=not args.no_culling,
+    )
+    image, stats = OffscreenRenderer(demo_world(args.radius, args.seed)).render(camera, args.size, settings)
+    Image.fromarray(image[:, :, :3]).save(args.out)
+    if args.stats:
+        print(json.dumps(stats.as_dict()))
     return 0

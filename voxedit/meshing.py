@@ -71,7 +71,8 @@ def mesh_voxels(voxels: np.ndarray, method: str = "greedy") -> np.ndarray:
     nx, ny, nz = voxels.shape
     padded = np.zeros(padded_shape(voxels.shape), np.uint8)
     padded[1 : nx + 1, 1 : ny + 1, 1 : nz + 1] = voxels
-    return as_quads(mesh_padded(padded, _NO_LIGHT, nz, OPAQUE, code, False))
+    rows, _, _ = mesh_padded(padded, _NO_LIGHT, nz, OPAQUE, code, False)
+    return as_quads(rows)
 
 
 def validate_voxels(voxels: np.ndarray, max_side: int = MAX_SIDE) -> np.ndarray:

@@ -216,7 +216,9 @@ def mesh_padded(padded, light, nz, opaque, method, with_light):
 
     `padded` is laid out by `padded_shape`: the box sits at [1, n + 1) on
     each axis, and z rows run on to a multiple of 8 bytes; `nz` is the box's
-    real depth. Returns an int16 array, one row per quad (see the module docstring).
+    real depth. Returns an int16 array, one row per quad (see the module
+    docstring), the number of faces the method emits before merging, and the
+    number of non-air cells.
     Each face direction is laid out as slices s along its normal with rows u
     and bits v (X faces: x, y, z; Y faces: y, x, z; Z faces: z, x, y), and
     keys are computed one slice at a time into a small reused grid.
@@ -247,7 +249,11 @@ def mesh_padded(padded, light, nz, opaque, method, with_light):
             if _any(rows[s]):
                 _slice_keys(rows[s], s, face, flat, cells, lflat, with_light, sx, sy, keys, same)
                 count = _emit_quads(rows[s], keys, same, s, face, method == GREEDY, out, count)
-    return out[:count]
+    cells_filled = 0
+    for x in range(1, nx + 1):
+        for y in range(1, ny + 1):
+            cells_filled += _popcount(masks[0, x, y])
+    return out[:count], total, cells_filled
 
 
 @njit(cache=True, nogil=True, inline="always")

@@ -8,6 +8,6 @@ imports neither Qt nor wgpu.
 """
 
 from voxedit.world.chunk import CHUNK_SIZE, WORLD_HEIGHT, Chunk, chunk_of
-from voxedit.world.world import ChunkKey, World
+from voxedit.world.world import ChunkKey, ChunkMesh, World
 
-__all__ = ["CHUNK_SIZE", "WORLD_HEIGHT", "Chunk", "ChunkKey", "World", "chunk_of"]
+__all__ = ["CHUNK_SIZE", "WORLD_HEIGHT", "Chunk", "ChunkKey", "ChunkMesh", "World", "chunk_of"]

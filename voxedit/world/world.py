@@ -9,6 +9,7 @@ out of date and tells the listeners which ones they are.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -32,6 +33,17 @@ from voxedit.world.chunk import (
 
 ChunkKey = tuple[int, int, int]
 ChangeListener = Callable[[set[ChunkKey]], None]
+
+
+@dataclass(frozen=True)
+class ChunkMesh:
+    """A chunk's quads and, for comparison, how many faces the naive and the
+    culled methods would draw (`culled_faces` counts faces before merging)."""
+
+    quads: np.ndarray
+    naive_faces: int
+    culled_faces: int
+
 
 _NEIGHBOUR_OFFSETS = [(dx, dy, dz) for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)]
 
@@ -228,11 +240,16 @@ class World:
         the face (the diagonal only when one of the two sides is open).
         Neighbouring chunks are read for culling, AO and light.
         """
+        return self.mesh_chunk_counted(cx, cy, cz, method).quads
+
+    def mesh_chunk_counted(self, cx: int, cy: int, cz: int, method: str = "greedy") -> ChunkMesh:
+        """`mesh_chunk` plus the face counts the stats panel compares it with."""
         code = method_code(method)
-        if not 0 <= cy < WORLD_HEIGHT // CHUNK_SIZE:
-            raise ValueError(f"chunk y {cy} is outside the world (0..{WORLD_HEIGHT // CHUNK_SIZE - 1})")
+        if not 0 <= cy < CHUNKS_HIGH:
+            raise ValueError(f"chunk y {cy} is outside the world (0..{CHUNKS_HIGH - 1})")
         blocks, light = self.padded_chunk(cx, cy, cz)
-        return as_quads(mesh_padded(blocks, light, CHUNK_SIZE, OPAQUE, code, True))
+        rows, faces, filled = mesh_padded(blocks, light, CHUNK_SIZE, OPAQUE, code, True)
+        return ChunkMesh(as_quads(rows), naive_faces=6 * int(filled), culled_faces=int(faces))
 
     # ------------------------------------------------------------ statistics
     def memory_stats(self) -> dict[str, int]:

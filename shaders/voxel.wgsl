@@ -1,0 +1,177 @@
+// Voxel quads: one 12-byte record per quad (see voxedit/packing.py), expanded
+// here to two triangles. Lighting: per-corner AO and smooth sun/block light,
+// final light = max(sun * daylight, block light), then distance fog.
+
+struct Frame {
+    view_proj: mat4x4<f32>,
+    camera: vec4<f32>,        // xyz position, w time in seconds
+    sky: vec4<f32>,           // rgb sky and fog colour
+    fog: vec4<f32>,           // start, end, daylight, unused
+    flags: vec4<u32>,         // ao on, overlay (0 none, 1 quads, 2 light), wireframe, chunk borders
+};
+
+struct Chunk {
+    origin: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> frame: Frame;
+@group(0) @binding(1) var<uniform> palette: array<vec4<f32>, 256>;
+@group(1) @binding(0) var<uniform> chunk: Chunk;
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) color: vec4<f32>,
+    @location(1) world: vec3<f32>,
+    @location(2) quad_uv: vec2<f32>,
+    @location(3) ao: f32,
+    @location(4) light: vec2<f32>,            // sun, block light, 0..15
+    @location(5) @interpolate(flat) info: vec4<u32>,  // face, du, dv, quad id
+    @location(6) @interpolate(flat) flip: u32,
+};
+
+// corners of the two triangles: split along 0-2, or along 1-3 when flipped
+const SPLIT_02 = array<u32, 6>(0u, 1u, 2u, 0u, 2u, 3u);
+const SPLIT_13 = array<u32, 6>(1u, 2u, 3u, 1u, 3u, 0u);
+// the same, wound the other way for faces whose (U, V) runs clockwise
+const SPLIT_02_CW = array<u32, 6>(0u, 2u, 1u, 0u, 3u, 2u);
+const SPLIT_13_CW = array<u32, 6>(1u, 3u, 2u, 1u, 0u, 3u);
+
+fn axis_vector(axis: u32) -> vec3<f32> {
+    if axis == 0u { return vec3<f32>(1.0, 0.0, 0.0); }
+    if axis == 1u { return vec3<f32>(0.0, 1.0, 0.0); }
+    return vec3<f32>(0.0, 0.0, 1.0);
+}
+
+fn corner_uv(corner: u32) -> vec2<f32> {
+    let u = select(0.0, 1.0, corner == 1u || corner == 2u);
+    let v = select(0.0, 1.0, corner >= 2u);
+    return vec2<f32>(u, v);
+}
+
+@vertex
+fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ii: u32,
+           @location(0) quad: vec3<u32>) -> VertexOut {
+    let w0 = quad.x;
+    let w1 = quad.y;
+    let w2 = quad.z;
+    let base = vec3<f32>(f32(w0 & 31u), f32((w0 >> 5u) & 31u), f32((w0 >> 10u) & 31u));
+    let face = (w0 >> 15u) & 7u;
+    let du = ((w0 >> 18u) & 31u) + 1u;
+    let dv = ((w0 >> 23u) & 31u) + 1u;
+    let flip = (w0 >> 28u) & 1u;
+    let block = w1 & 255u;
+
+    let axis = face / 2u;
+    let positive = (face & 1u) == 0u;
+    let ua = select(0u, 1u, axis == 0u);
+    let va = select(2u, 1u, axis == 2u);
+    // U x V points along +normal for X and Z faces, along -normal for Y faces
+    let ccw = (axis != 1u) == positive;
+    var corner: u32;
+    if flip == 1u {
+        corner = select(SPLIT_13_CW[vi], SPLIT_13[vi], ccw);
+    } else {
+        corner = select(SPLIT_02_CW[vi], SPLIT_02[vi], ccw);
+    }
+    let uv = corner_uv(corner);
+    var local = base + axis_vector(ua) * uv.x * f32(du) + axis_vector(va) * uv.y * f32(dv);
+    if positive {
+        local = local + axis_vector(axis);
+    }
+    var world = chunk.origin.xyz + local;
+    if palette[block].a < 1.0 && face == 2u {
+        // water and other see-through surfaces: a gentle wave
+        let t = frame.camera.w;
+        world.y = world.y - 0.12 + 0.06 * sin(t * 1.7 + world.x * 0.6) * cos(t * 1.3 + world.z * 0.5);
+    }
+
+    var out: VertexOut;
+    out.clip = frame.view_proj * vec4<f32>(world, 1.0);
+    out.color = palette[block];
+    out.world = world;
+    out.quad_uv = uv * vec2<f32>(f32(du), f32(dv));
+    out.ao = f32((w1 >> (8u + 2u * corner)) & 3u);
+    out.light = vec2<f32>(f32((w2 >> (4u * corner)) & 15u), f32((w2 >> (16u + 4u * corner)) & 15u));
+    out.info = vec4<u32>(face, du, dv, ii);
+    out.flip = flip;
+    return out;
+}
+
+fn brightness(level: f32) -> f32 {
+    return 0.06 + 0.94 * pow(level / 15.0, 1.5);
+}
+
+fn face_shade(face: u32) -> f32 {
+    if face == 2u { return 1.0; }
+    if face == 3u { return 0.5; }
+    if face < 2u { return 0.8; }
+    return 0.68;
+}
+
+fn hash_color(id: u32) -> vec3<f32> {
+    var h = id * 747796405u + 2891336453u;
+    h = ((h >> ((h >> 28u) + 4u)) ^ h) * 277803737u;
+    h = (h >> 22u) ^ h;
+    return vec3<f32>(f32(h & 255u), f32((h >> 8u) & 255u), f32((h >> 16u) & 255u)) / 255.0 * 0.7 + 0.3;
+}
+
+// distance in pixels to the nearest line at integer positions of `coord`
+fn grid_distance(coord: vec2<f32>, size: vec2<f32>) -> f32 {
+    let to_edge = min(coord, size - coord) / max(fwidth(coord), vec2<f32>(1e-4));
+    return min(to_edge.x, to_edge.y);
+}
+
+fn diagonal_distance(coord: vec2<f32>, size: vec2<f32>, flip: u32) -> f32 {
+    let p = coord / size;
+    let d = select(p.x - p.y, p.x + p.y - 1.0, flip == 1u);
+    return abs(d) / max(fwidth(d), 1e-4);
+}
+
+fn shade(in: VertexOut) -> vec4<f32> {
+    let face = in.info.x;
+    let size = vec2<f32>(f32(in.info.y), f32(in.info.z));
+    var base = in.color.rgb;
+    if frame.flags.y == 1u {
+        base = hash_color(in.info.w * 7919u + u32(in.world.x * 131.0 + in.world.z * 17.0 + in.world.y));
+    }
+    let ao_levels = array<f32, 4>(0.42, 0.62, 0.8, 1.0);
+    let ao = select(1.0, mix(ao_levels[u32(floor(in.ao))], ao_levels[min(u32(ceil(in.ao)), 3u)], fract(in.ao)),
+                    frame.flags.x == 1u);
+    let sun = in.light.x * frame.fog.z;
+    let lit = brightness(max(sun, in.light.y));
+    var rgb = base * ao * lit * face_shade(face);
+    // torch light is warm
+    rgb = rgb * mix(vec3<f32>(1.0), vec3<f32>(1.15, 0.95, 0.7), clamp(in.light.y / 15.0 - sun / 15.0, 0.0, 1.0));
+    if frame.flags.y == 2u {
+        rgb = vec3<f32>(in.light.y / 15.0, 0.25 + 0.25 * in.light.x / 15.0, in.light.x / 15.0) * ao;
+    }
+    if frame.flags.y == 1u && grid_distance(in.quad_uv, size) < 0.6 {
+        rgb = vec3<f32>(0.05);
+    }
+    if frame.flags.z == 1u {
+        let edge = min(grid_distance(in.quad_uv, size), diagonal_distance(in.quad_uv, size, in.flip));
+        rgb = mix(vec3<f32>(0.0, 1.0, 0.3), rgb, smoothstep(0.5, 1.5, edge));
+    }
+    if frame.flags.w == 1u {
+        let cell = in.world / 32.0;
+        let f = abs(cell - round(cell)) * 32.0 / max(fwidth(in.world), vec3<f32>(1e-4));
+        var near = 1e9;
+        if face >= 2u { near = min(near, f.x); }
+        if face < 2u || face >= 4u { near = min(near, f.y); }
+        if face < 4u { near = min(near, f.z); }
+        rgb = mix(vec3<f32>(1.0, 0.15, 0.1), rgb, smoothstep(1.0, 2.5, near));
+    }
+    let distance = length(in.world - frame.camera.xyz);
+    let fog = clamp((distance - frame.fog.x) / (frame.fog.y - frame.fog.x), 0.0, 1.0);
+    return vec4<f32>(mix(rgb, frame.sky.rgb, fog), in.color.a);
+}
+
+@fragment
+fn fs_opaque(in: VertexOut) -> @location(0) vec4<f32> {
+    return vec4<f32>(shade(in).rgb, 1.0);
+}
+
+@fragment
+fn fs_translucent(in: VertexOut) -> @location(0) vec4<f32> {
+    return shade(in);
+}

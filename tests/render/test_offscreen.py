@@ -1,0 +1,111 @@
+"""Rendered frames checked for what a person would see (software adapter, off-screen)."""
+
+import numpy as np
+import pytest
+
+from voxedit.blocks import block_id
+from voxedit.camera import Camera
+from voxedit.demo import hills_world
+from voxedit.render.offscreen import OffscreenRenderer
+from voxedit.render.renderer import SKY, RenderSettings
+from voxedit.world import World
+
+from .helpers import brightness, pixel_of
+
+SIZE = (320, 200)
+SKY_RGB = np.array(SKY) * 255
+
+
+@pytest.fixture(scope="module")
+def hills():
+    return OffscreenRenderer(hills_world(radius=1))
+
+
+def is_sky(pixel) -> bool:
+    return bool(np.abs(pixel[:3].astype(float) - SKY_RGB).max() < 12)
+
+
+def test_sky_above_ground(hills):
+    image, stats = hills.render(Camera(x=16, y=75, z=70, yaw=0, pitch=-20), SIZE)
+    assert image.shape == (200, 320, 4)
+    top, bottom = image[5], image[-5]
+    assert all(is_sky(p) for p in top)
+    assert not any(is_sky(p) for p in bottom)
+    green = bottom[:, 1].astype(int) - bottom[:, 2].astype(int)
+    assert (green > 0).mean() > 0.3  # grass on the hills in front
+    assert stats.triangles > 0 and stats.draw_calls > 0
+
+
+def corner_scene() -> World:
+    world = World()
+    stone = block_id("stone")
+    world.set_region((0, 10, 0), np.full((12, 1, 12), stone, np.uint8))  # a floor
+    world.set_region((0, 11, 0), np.full((1, 4, 12), stone, np.uint8))  # a wall along x = 0
+    return world
+
+
+def test_inner_corner_is_darker_with_ao_only():
+    offscreen = OffscreenRenderer(corner_scene())
+    camera = Camera(x=8, y=20, z=6, yaw=-90, pitch=-50)
+    near_wall, open_floor = (1.08, 11.0, 6.0), (6.0, 11.0, 6.0)
+    for ao in (True, False):
+        image, _ = offscreen.render(camera, SIZE, RenderSettings(ao=ao))
+        dark = brightness(image, *pixel_of(camera, SIZE, near_wall), radius=1)
+        lit = brightness(image, *pixel_of(camera, SIZE, open_floor), radius=1)
+        if ao:
+            assert dark < 0.8 * lit
+        else:
+            assert abs(dark - lit) < 0.05 * lit
+
+
+def test_culling_draws_fewer_chunks_for_the_same_image(hills):
+    camera = Camera(x=16, y=70, z=40, yaw=0, pitch=-10, fov=60)
+    culled, with_culling = hills.render(camera, SIZE, RenderSettings(frustum_culling=True))
+    everything, without = hills.render(camera, SIZE, RenderSettings(frustum_culling=False))
+    assert with_culling.chunks_culled > 0
+    assert with_culling.draw_calls < without.draw_calls
+    assert without.chunks_culled == 0
+    different = np.abs(culled.astype(int) - everything.astype(int)).max(axis=2) > 3
+    assert different.mean() < 0.002
+
+
+def test_frozen_culling_camera_hides_what_it_does_not_see(hills):
+    camera = Camera(x=16, y=70, z=40, yaw=0, pitch=-10)
+    behind = Camera(x=16, y=70, z=40, yaw=180, pitch=-10)
+    image, stats = hills.render(camera, SIZE, cull_camera=behind)
+    normal, normal_stats = hills.render(camera, SIZE)
+    assert stats.chunks_visible != normal_stats.chunks_visible
+    assert not np.array_equal(image, normal)
+
+
+def test_quad_overlay_colours_each_merged_quad(hills):
+    camera = Camera(x=16, y=75, z=70, yaw=0, pitch=-20)
+    plain, _ = hills.render(camera, SIZE)
+    quads, _ = hills.render(camera, SIZE, RenderSettings(overlay="quads"))
+    ground = slice(120, 200)
+    assert np.abs(plain[ground].astype(int) - quads[ground].astype(int)).mean() > 10
+    colours = {tuple(p) for p in quads[ground, ::4, :3].reshape(-1, 3)}
+    assert len(colours) > 10 * len({tuple(p) for p in plain[ground, ::4, :3].reshape(-1, 3)}) ** 0.5
+
+
+@pytest.mark.parametrize(
+    "settings", [RenderSettings(wireframe=True), RenderSettings(chunk_borders=True), RenderSettings(overlay="light")]
+)
+def test_each_overlay_changes_the_picture(hills, settings):
+    camera = Camera(x=16, y=75, z=70, yaw=0, pitch=-20)
+    plain, _ = hills.render(camera, SIZE)
+    shown, _ = hills.render(camera, SIZE, settings)
+    assert (np.abs(plain.astype(int) - shown.astype(int)).max(axis=2) > 20).mean() > 0.01
+
+
+def test_edit_is_uploaded_and_shows():
+    world = corner_scene()
+    offscreen = OffscreenRenderer(world)
+    camera = Camera(x=8, y=20, z=6, yaw=-90, pitch=-50)
+    before, stats_before = offscreen.render(camera, SIZE)
+    world.set_region((4, 11, 4), np.full((3, 3, 3), block_id("glowstone"), np.uint8))
+    assert offscreen.renderer.sync() > 0
+    after, stats_after = offscreen.render(camera, SIZE)
+    row, col = pixel_of(camera, SIZE, (5.5, 14.0, 5.5))
+    assert brightness(after, row, col) > brightness(before, row, col) + 20
+    assert stats_after.triangles > stats_before.triangles

@@ -1,0 +1,88 @@
+"""The camera: position and angles, the matrices they give, and frustum culling.
+
+Conventions: y is up; yaw 0 looks along -z and grows towards +x; pitch is
+positive looking up. Matrices are numpy row-major (clip = M @ p) with wgpu's
+depth range [0, 1].
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+MIN_Y = 0.5  # the camera never falls through the world's bottom
+
+
+@dataclass
+class Camera:
+    x: float = 0.0
+    y: float = 80.0
+    z: float = 0.0
+    yaw: float = 0.0
+    pitch: float = -20.0
+    fov: float = 70.0
+    aspect: float = 16 / 9
+    near: float = 0.1
+    far: float = 1000.0
+
+    @property
+    def position(self) -> np.ndarray:
+        return np.array([self.x, self.y, self.z], np.float64)
+
+    def forward(self) -> np.ndarray:
+        yaw, pitch = math.radians(self.yaw), math.radians(self.pitch)
+        return np.array([math.cos(pitch) * math.sin(yaw), math.sin(pitch), -math.cos(pitch) * math.cos(yaw)])
+
+    def right(self) -> np.ndarray:
+        yaw = math.radians(self.yaw)
+        return np.array([math.cos(yaw), 0.0, math.sin(yaw)])
+
+    def moved(self, forward: float, right: float, up: float) -> Camera:
+        """A copy moved along its own axes (forward on the ground plane follows the view)."""
+        p = self.position + self.forward() * forward + self.right() * right + np.array([0.0, up, 0.0])
+        return replace(self, x=float(p[0]), y=max(MIN_Y, float(p[1])), z=float(p[2]))
+
+    def turned(self, dyaw: float, dpitch: float) -> Camera:
+        return replace(self, yaw=(self.yaw + dyaw) % 360.0, pitch=max(-89.0, min(89.0, self.pitch + dpitch)))
+
+    def view_matrix(self) -> np.ndarray:
+        f = self.forward()
+        r = np.cross(f, [0.0, 1.0, 0.0])
+        r /= np.linalg.norm(r)
+        u = np.cross(r, f)
+        m = np.eye(4)
+        m[0, :3], m[1, :3], m[2, :3] = r, u, -f
+        m[:3, 3] = -m[:3, :3] @ self.position
+        return m
+
+    def projection_matrix(self) -> np.ndarray:
+        t = 1.0 / math.tan(math.radians(self.fov) / 2)
+        n, f = self.near, self.far
+        m = np.zeros((4, 4))
+        m[0, 0] = t / self.aspect
+        m[1, 1] = t
+        m[2, 2] = f / (n - f)
+        m[2, 3] = n * f / (n - f)
+        m[3, 2] = -1.0
+        return m
+
+    def view_projection(self) -> np.ndarray:
+        return self.projection_matrix() @ self.view_matrix()
+
+
+def frustum_planes(view_proj: np.ndarray) -> np.ndarray:
+    """The six planes (a, b, c, d), inside where a x + b y + c z + d >= 0 (Gribb-Hartmann, depth 0..1)."""
+    m = view_proj
+    planes = np.array([m[3] + m[0], m[3] - m[0], m[3] + m[1], m[3] - m[1], m[2], m[3] - m[2]])
+    return planes / np.linalg.norm(planes[:, :3], axis=1, keepdims=True)
+
+
+def boxes_in_frustum(planes: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """For boxes (n, 3) lo..hi: True where a box is at least partly inside all six planes."""
+    normals = planes[:, :3]
+    # the box corner furthest along each plane's normal
+    far_corner = np.where(normals[None, :, :] >= 0, hi[:, None, :], lo[:, None, :])
+    distance = np.einsum("npk,pk->np", far_corner, normals) + planes[None, :, 3]
+    return (distance >= 0).all(axis=1)

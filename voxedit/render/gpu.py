@@ -1,0 +1,32 @@
+"""The GPU device: one adapter and device for the process, the CPU one where no GPU is."""
+
+from __future__ import annotations
+
+from functools import cache
+
+import wgpu
+
+
+class NoAdapterError(RuntimeError):
+    """No GPU adapter, not even a software one: the program cannot draw."""
+
+
+@cache
+def get_device() -> tuple[wgpu.GPUAdapter, wgpu.GPUDevice]:
+    """The shared (adapter, device); falls back to a CPU adapter such as Mesa's llvmpipe."""
+    adapter = wgpu.gpu.request_adapter_sync(power_preference="high-performance")
+    if adapter is None:
+        adapter = wgpu.gpu.request_adapter_sync(force_fallback_adapter=True)
+    if adapter is None:
+        raise NoAdapterError(
+            "No graphics adapter found. voxedit needs a GPU driver or Mesa's software "
+            "OpenGL (Debian: apt-get install libegl1 libgl1-mesa-dri)."
+        )
+    return adapter, adapter.request_device_sync()
+
+
+def adapter_summary(adapter: wgpu.GPUAdapter) -> str:
+    """One line naming the adapter, e.g. 'llvmpipe (LLVM 15.0.6, 256 bits) — CPU, OpenGL'."""
+    info = adapter.info
+    name = info.get("device") or "unknown device"
+    return f"{name} — {info.get('adapter_type', '?')}, {info.get('backend_type', '?')}"

@@ -1,0 +1,68 @@
+"""Rendering without a window: into a texture, read back as an RGBA numpy image."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import wgpu
+
+from voxedit.camera import Camera
+from voxedit.render.gpu import get_device
+from voxedit.render.renderer import FrameStats, Renderer, RenderSettings
+from voxedit.world import World
+
+OFFSCREEN_FORMAT = wgpu.TextureFormat.rgba8unorm
+
+
+class OffscreenRenderer:
+    """A Renderer drawing into its own texture, for `voxedit render`, screenshots and tests."""
+
+    def __init__(self, world: World):
+        _, device = get_device()
+        self.device = device
+        self.renderer = Renderer(device, OFFSCREEN_FORMAT)
+        self.renderer.set_world(world)
+
+    def frame_ms(self, camera: Camera, size: tuple[int, int], settings: RenderSettings, frames: int) -> list[float]:
+        """Wall time of `frames` frames drawn and finished on the device (no read-back), in ms."""
+        texture = self._target(size)
+        self.renderer.sync()
+        times = []
+        for _ in range(frames):
+            start = time.perf_counter()
+            self.renderer.draw(texture, camera, settings)
+            self._read(texture, (1, 1))  # waits for the frame: the device finishes work in order
+            times.append((time.perf_counter() - start) * 1000)
+        return times
+
+    def _target(self, size: tuple[int, int]) -> wgpu.GPUTexture:
+        return self.device.create_texture(
+            size=(size[0], size[1], 1),
+            format=OFFSCREEN_FORMAT,
+            usage=wgpu.TextureUsage.RENDER_ATTACHMENT | wgpu.TextureUsage.COPY_SRC,
+        )
+
+    def render(
+        self,
+        camera: Camera,
+        size: tuple[int, int],
+        settings: RenderSettings | None = None,
+        cull_camera: Camera | None = None,
+    ) -> tuple[np.ndarray, FrameStats]:
+        """Draw one frame of `size` (width, height); returns (height x width x 4 uint8 image, stats)."""
+        width, height = size
+        texture = self._target(size)
+        self.renderer.sync()
+        stats = self.renderer.draw(texture, camera, settings or RenderSettings(), cull_camera)
+        return self._read(texture, size), stats
+
+    def _read(self, texture: wgpu.GPUTexture, size: tuple[int, int]) -> np.ndarray:
+        """The top-left `size` of the texture as a height x width x 4 uint8 image."""
+        width, height = size
+        data = self.device.queue.read_texture(
+            {"texture": texture, "origin": (0, 0, 0), "mip_level": 0},
+            {"offset": 0, "bytes_per_row": width * 4, "rows_per_image": height},
+            (width, height, 1),
+        )
+        return np.frombuffer(data, np.uint8).reshape(height, width, 4).copy()

@@ -150,7 +150,7 @@ fn shade(in: VertexOut) -> vec4<f32> {
     }
     if frame.flags.z == 1u {
         let edge = min(grid_distance(in.quad_uv, size), diagonal_distance(in.quad_uv, size, in.flip));
-        rgb = mix(vec3<f32>(0.0, 1.0, 0.3), rgb, smoothstep(0.5, 1.5, edge));
+        rgb = mix(vec3<f32>(0.0, 1.0, 0.3), rgb, smoothstep(0.0, 0.9, edge));
     }
     if frame.flags.w == 1u {
         let cell = in.world / 32.0;

@@ -132,7 +132,7 @@ def render_rows(radius: int, frames: int) -> list[Row]:
 
     offscreen = OffscreenRenderer(demo_world(radius))
     settings = RenderSettings(fog_chunks=radius)
-    rows = [Row(f"render: 1280x720, render distance {radius}, {adapter_summary(get_device()[0])}", None, "")]
+    rows = [Row(f"render 1280x720, distance {radius}: {adapter_summary(get_device()[0])}", None, "")]
     for method in ("greedy", "culled"):
         offscreen.renderer.set_mesh_method(method)
         offscreen.frame_ms(START_CAMERA, (1280, 720), settings, 2)  # upload and warm up

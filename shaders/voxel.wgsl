@@ -8,6 +8,8 @@ struct Frame {
     sky: vec4<f32>,           // rgb sky and fog colour
     fog: vec4<f32>,           // start, end, daylight, unused
     flags: vec4<u32>,         // ao on, overlay (0 none, 1 quads, 2 light), wireframe, chunk borders
+    preview: vec4<f32>,       // brush preview: centre voxel xyz, radius
+    preview_shape: vec4<u32>, // 0 none, 1 sphere, 2 cube, 3 cylinder
 };
 
 struct Chunk {
@@ -127,6 +129,16 @@ fn diagonal_distance(coord: vec2<f32>, size: vec2<f32>, flip: u32) -> f32 {
     return abs(d) / max(fwidth(d), 1e-4);
 }
 
+// whether a point lies within the brush's extent (cells within the shape, each a unit cube)
+fn in_preview(p: vec3<f32>) -> bool {
+    let d = p - (frame.preview.xyz + vec3<f32>(0.5));
+    let r = frame.preview.w + 0.5 + 1e-3;
+    let shape = frame.preview_shape.x;
+    if shape == 1u { return length(d) <= r; }
+    if shape == 2u { return max(abs(d.x), max(abs(d.y), abs(d.z))) <= r; }
+    return length(d.xz) <= r && abs(d.y) <= r;
+}
+
 fn shade(in: VertexOut) -> vec4<f32> {
     let face = in.info.x;
     let size = vec2<f32>(f32(in.info.y), f32(in.info.z));
@@ -160,6 +172,9 @@ fn shade(in: VertexOut) -> vec4<f32> {
         if face < 2u || face >= 4u { near = min(near, f.y); }
         if face < 4u { near = min(near, f.z); }
         rgb = mix(vec3<f32>(1.0, 0.15, 0.1), rgb, smoothstep(1.0, 2.5, near));
+    }
+    if frame.preview_shape.x != 0u && in_preview(in.world) {
+        rgb = mix(rgb, vec3<f32>(1.0, 1.0, 0.85), 0.4);
     }
     let distance = length(in.world - frame.camera.xyz);
     let fog = clamp((distance - frame.fog.x) / (frame.fog.y - frame.fog.x), 0.0, 1.0);

@@ -134,7 +134,7 @@ def render_rows(radius: int, frames: int) -> list[Row]:
     settings = RenderSettings(fog_chunks=radius)
     rows = [Row(f"render 1280x720, distance {radius}: {adapter_summary(get_device()[0])}", None, "")]
     for method in ("greedy", "culled"):
-        offscreen.renderer.set_mesh_method(method)
+        offscreen.set_mesh_method(method)
         offscreen.frame_ms(START_CAMERA, (1280, 720), settings, 2)  # upload and warm up
         ms = statistics.median(offscreen.frame_ms(START_CAMERA, (1280, 720), settings, frames))
         _, stats = offscreen.render(START_CAMERA, (1280, 720), settings)

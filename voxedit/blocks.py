@@ -27,6 +27,7 @@ class Block:
     color : display colour as (r, g, b), each 0..255.
     opaque : whether it blocks light and hides the faces of its neighbours.
     emission : the block light it gives off, 0..15.
+    alpha : display opacity; below 1 the block is drawn blended, after everything opaque.
     """
 
     id: int
@@ -34,6 +35,7 @@ class Block:
     color: tuple[int, int, int]
     opaque: bool
     emission: int = 0
+    alpha: float = 1.0
 
 
 _BY_NAME: dict[str, Block] = {}
@@ -45,9 +47,13 @@ OPAQUE = np.zeros(MAX_BLOCKS, dtype=np.uint8)
 EMISSION = np.zeros(MAX_BLOCKS, dtype=np.uint8)
 #: COLORS[id] is the display colour as RGB bytes.
 COLORS = np.zeros((MAX_BLOCKS, 3), dtype=np.uint8)
+#: ALPHA[id] is the display opacity (1 for all but blended blocks such as water).
+ALPHA = np.ones(MAX_BLOCKS, dtype=np.float32)
 
 
-def register_block(name: str, color: tuple[int, int, int], opaque: bool, emission: int = 0) -> Block:
+def register_block(
+    name: str, color: tuple[int, int, int], opaque: bool, emission: int = 0, alpha: float = 1.0
+) -> Block:
     """Add a block to the registry and return it; ids are handed out in order."""
     if name in _BY_NAME:
         raise ValueError(f"block {name!r} is already registered")
@@ -55,12 +61,15 @@ def register_block(name: str, color: tuple[int, int, int], opaque: bool, emissio
         raise ValueError(f"the registry is full ({MAX_BLOCKS} blocks)")
     if not 0 <= emission <= MAX_LIGHT:
         raise ValueError(f"emission must be 0..{MAX_LIGHT}, got {emission}")
-    block = Block(len(_BY_ID), name, tuple(int(c) for c in color), bool(opaque), int(emission))
+    if not 0 < alpha <= 1 or (opaque and alpha < 1):
+        raise ValueError(f"alpha must be in (0, 1], and 1 for an opaque block; got {alpha}")
+    block = Block(len(_BY_ID), name, tuple(int(c) for c in color), bool(opaque), int(emission), float(alpha))
     _BY_ID.append(block)
     _BY_NAME[name] = block
     OPAQUE[block.id] = block.opaque
     EMISSION[block.id] = block.emission
     COLORS[block.id] = block.color
+    ALPHA[block.id] = block.alpha
     return block
 
 
@@ -102,7 +111,7 @@ DIRT = register_block("dirt", (134, 96, 67), opaque=True).id
 GRASS = register_block("grass", (95, 159, 53), opaque=True).id
 SAND = register_block("sand", (219, 207, 163), opaque=True).id
 SNOW = register_block("snow", (240, 246, 250), opaque=True).id
-WATER = register_block("water", (48, 96, 200), opaque=False).id
+WATER = register_block("water", (48, 96, 200), opaque=False, alpha=0.62).id
 WOOD = register_block("wood", (102, 76, 48), opaque=True).id
 LEAVES = register_block("leaves", (58, 120, 40), opaque=False).id
 TORCH = register_block("torch", (255, 200, 80), opaque=False, emission=14).id
@@ -110,5 +119,5 @@ GLOWSTONE = register_block("glowstone", (250, 215, 120), opaque=True, emission=1
 GRAVEL = register_block("gravel", (136, 126, 126), opaque=True).id
 PLANKS = register_block("planks", (180, 144, 90), opaque=True).id
 BRICK = register_block("brick", (150, 74, 58), opaque=True).id
-GLASS = register_block("glass", (200, 230, 240), opaque=False).id
+GLASS = register_block("glass", (200, 230, 240), opaque=False, alpha=0.35).id
 LAVA = register_block("lava", (230, 90, 20), opaque=True, emission=15).id

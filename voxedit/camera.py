@@ -47,6 +47,18 @@ class Camera:
     def turned(self, dyaw: float, dpitch: float) -> Camera:
         return replace(self, yaw=(self.yaw + dyaw) % 360.0, pitch=max(-89.0, min(89.0, self.pitch + dpitch)))
 
+    def ray(self, px: float, py: float, width: float, height: float) -> tuple[np.ndarray, np.ndarray]:
+        """(origin, unit direction) of the ray through pixel (px, py) of a width x height view."""
+        f = self.forward()
+        r = np.cross(f, [0.0, 1.0, 0.0])
+        r /= np.linalg.norm(r)
+        u = np.cross(r, f)
+        t = math.tan(math.radians(self.fov) / 2)
+        nx = (2 * px / width - 1) * t * (width / height)
+        ny = (1 - 2 * py / height) * t
+        d = f + r * nx + u * ny
+        return self.position, d / np.linalg.norm(d)
+
     def view_matrix(self) -> np.ndarray:
         f = self.forward()
         r = np.cross(f, [0.0, 1.0, 0.0])

@@ -104,7 +104,6 @@ def test_edit_is_uploaded_and_shows():
     camera = Camera(x=8, y=20, z=6, yaw=-90, pitch=-50)
     before, stats_before = offscreen.render(camera, SIZE)
     world.set_region((4, 11, 4), np.full((3, 3, 3), block_id("glowstone"), np.uint8))
-    assert offscreen.renderer.sync() > 0
     after, stats_after = offscreen.render(camera, SIZE)
     row, col = pixel_of(camera, SIZE, (5.5, 14.0, 5.5))
     assert brightness(after, row, col) > brightness(before, row, col) + 20

@@ -8,6 +8,7 @@ import numpy as np
 import wgpu
 
 from voxedit.camera import Camera
+from voxedit.jobs import MeshScheduler, SyncExecutor
 from voxedit.render.gpu import get_device
 from voxedit.render.renderer import FrameStats, Renderer, RenderSettings
 from voxedit.world import World
@@ -23,11 +24,18 @@ class OffscreenRenderer:
         self.device = device
         self.renderer = Renderer(device, OFFSCREEN_FORMAT)
         self.renderer.set_world(world)
+        # meshing runs synchronously here: every edit is drawable as soon as it returns
+        self.scheduler = MeshScheduler(world, SyncExecutor(), self.renderer.apply_meshes)
+        self.scheduler.request(world.chunk_keys())
+
+    def set_mesh_method(self, method: str) -> None:
+        """Remesh everything with "greedy" or "culled", e.g. to compare them."""
+        self.scheduler.method = method
+        self.scheduler.request(self.scheduler.world.chunk_keys())
 
     def frame_ms(self, camera: Camera, size: tuple[int, int], settings: RenderSettings, frames: int) -> list[float]:
         """Wall time of `frames` frames drawn and finished on the device (no read-back), in ms."""
         texture = self._target(size)
-        self.renderer.sync()
         times = []
         for _ in range(frames):
             start = time.perf_counter()
@@ -53,7 +61,6 @@ class OffscreenRenderer:
         """Draw one frame of `size` (width, height); returns (height x width x 4 uint8 image, stats)."""
         width, height = size
         texture = self._target(size)
-        self.renderer.sync()
         stats = self.renderer.draw(texture, camera, settings or RenderSettings(), cull_camera)
         return self._read(texture, size), stats
 

@@ -1,9 +1,9 @@
-"""The voxel renderer: keeps chunk meshes on the GPU in step with the world and draws them.
+"""The voxel renderer: chunk meshes on the GPU, culled against the frustum and drawn.
 
-It follows the world through its change listener: changed chunks are marked
-dirty and remeshed and uploaded in `sync`, just before a frame. `draw`
-culls chunks against the culling camera's frustum, then draws the opaque
-quads and, blended and back to front, the see-through ones.
+Meshes arrive from the mesh scheduler (`voxedit.jobs`) through
+`apply_meshes`; `draw` culls chunks against the culling camera's frustum,
+then draws the opaque quads and, blended and back to front, the see-through
+ones.
 """
 
 from __future__ import annotations
@@ -14,19 +14,16 @@ from dataclasses import asdict, dataclass
 import numpy as np
 import wgpu
 
-from voxedit.blocks import COLORS, all_blocks
+from voxedit.blocks import ALPHA, COLORS
 from voxedit.camera import Camera, boxes_in_frustum, frustum_planes
-from voxedit.packing import pack_quads
 from voxedit.render.chunk_store import ORIGIN_STRIDE, ChunkStore
 from voxedit.resources import load_shader
 from voxedit.world import CHUNK_SIZE, World
-from voxedit.world.chunk import CHUNKS_HIGH
 
 DEPTH_FORMAT = wgpu.TextureFormat.depth24plus
 SKY = (0.55, 0.74, 0.95)
 OVERLAYS = {"none": 0, "quads": 1, "light": 2}
-#: alpha of see-through blocks drawn in the blended pass
-TRANSLUCENT_ALPHA = {"water": 0.62, "glass": 0.35}
+PREVIEW_SHAPES = {"sphere": 1, "cube": 2, "cylinder": 3}
 
 
 @dataclass
@@ -40,6 +37,7 @@ class RenderSettings:
     frustum_culling: bool = True
     daylight: float = 1.0
     fog_chunks: float = 8.0  # fog ends at this many chunks
+    preview: tuple | None = None  # brush preview: (x, y, z, radius, shape name)
 
 
 @dataclass
@@ -75,16 +73,8 @@ def palette_bytes() -> bytes:
     """RGBA per block id as floats (alpha < 1 marks the blended pass)."""
     colors = np.ones((256, 4), np.float32)
     colors[:, :3] = COLORS / 255.0
-    for block in all_blocks():
-        colors[block.id, 3] = TRANSLUCENT_ALPHA.get(block.name, 1.0)
+    colors[:, 3] = ALPHA
     return colors.tobytes()
-
-
-def _translucent_ids() -> np.ndarray:
-    ids = np.zeros(256, bool)
-    for block in all_blocks():
-        ids[block.id] = block.name in TRANSLUCENT_ALPHA
-    return ids
 
 
 class Renderer:
@@ -94,50 +84,22 @@ class Renderer:
         self.device = device
         self.color_format = color_format
         self.world: World | None = None
-        self.mesh_method = "greedy"
-        self._dirty: set[tuple[int, int, int]] = set()
-        self._translucent = _translucent_ids()
         self._create_pipelines()
         self.store = ChunkStore(device, self._origin_layout)
         self._depth: wgpu.GPUTexture | None = None
         self._start = time.perf_counter()
 
-    # --------------------------------------------------------------- world
+    # -------------------------------------------------------------- meshes
     def set_world(self, world: World) -> None:
-        """Draw `world` from now on: every stored chunk is meshed at the next sync."""
-        if self.world is not None:
-            self.world.remove_listener(self._on_world_changed)
+        """Draw `world` from now on (its meshes arrive through `apply_meshes`)."""
         for key in list(self.store.entries):
             self.store.remove(key)
         self.world = world
-        world.add_listener(self._on_world_changed)
-        self._dirty = set(world.chunk_keys())
 
-    def set_mesh_method(self, method: str) -> None:
-        """Mesh with "greedy" (the default) or "culled" from now on, e.g. to compare them."""
-        self.mesh_method = method
-        if self.world is not None:
-            self._dirty = set(self.world.chunk_keys())
-
-    def _on_world_changed(self, keys) -> None:
-        self._dirty.update(keys)
-
-    def sync(self) -> int:
-        """Remesh and upload every dirty chunk; returns how many."""
-        count = len(self._dirty)
-        while self._dirty:
-            self._upload(self._dirty.pop())
-        return count
-
-    def _upload(self, key) -> None:
-        if not 0 <= key[1] < CHUNKS_HIGH or self.world is None:
-            return
-        mesh = self.world.mesh_chunk_counted(*key, method=self.mesh_method)
-        quads = mesh.quads
-        see_through = self._translucent[quads["block"]]
-        self.store.upload(
-            key, pack_quads(quads[~see_through]), pack_quads(quads[see_through]), mesh.naive_faces, mesh.culled_faces
-        )
+    def apply_meshes(self, results: dict) -> None:
+        """Upload a batch of mesh results (key -> MeshResult) together, before the next frame."""
+        for key, mesh in results.items():
+            self.store.upload(key, mesh.opaque, mesh.translucent, mesh.naive_faces, mesh.culled_faces)
 
     # ----------------------------------------------------------- pipelines
     def _create_pipelines(self) -> None:
@@ -300,6 +262,10 @@ class Renderer:
             [settings.ao, OVERLAYS[settings.overlay], settings.wireframe, settings.chunk_borders], np.uint32
         )
         data[28:32] = flags.view(np.float32)
+        if settings.preview is not None:
+            x, y, z, radius, shape = settings.preview
+            data[32:36] = (x, y, z, radius)
+            data[36:40] = np.array([PREVIEW_SHAPES[shape], 0, 0, 0], np.uint32).view(np.float32)
         self.device.queue.write_buffer(self._frame_buffer, 0, data)
 
     def _depth_view(self, width: int, height: int):

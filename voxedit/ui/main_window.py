@@ -1,10 +1,12 @@
-"""The main window: the viewport in the middle, menus, a view toolbar and the stats dock."""
+"""The main window: the viewport in the middle, menus, toolbars and the docks around it."""
 
 from __future__ import annotations
 
 from PySide6 import QtGui, QtWidgets
 
 from voxedit.camera import Camera
+from voxedit.ui.edit_controller import EditController
+from voxedit.ui.panels import editing_docks
 from voxedit.ui.stats_panel import StatsPanel
 from voxedit.ui.viewport import Viewport
 from voxedit.world import World
@@ -27,10 +29,17 @@ class MainWindow(QtWidgets.QMainWindow):
         self.resize(1280, 800)
         self.viewport = Viewport(world, camera, self)
         self.setCentralWidget(self.viewport.canvas)
+        self.editing = EditController(self.viewport, self)
         self.stats = StatsPanel(self.viewport.presenter.adapter_name, self)
-        self.addDockWidget(QtGui.Qt.DockWidgetArea.RightDockWidgetArea, self.stats)
+        self.docks = editing_docks(self.editing, self)
+        left, right = QtGui.Qt.DockWidgetArea.LeftDockWidgetArea, QtGui.Qt.DockWidgetArea.RightDockWidgetArea
+        for name in ("brush", "palette", "light"):
+            self.addDockWidget(left, self.docks[name])
+        self.addDockWidget(right, self.stats)
+        self.addDockWidget(right, self.docks["history"])
         self.viewport.frame_drawn.connect(self.stats.show_stats)
         self.view_actions: dict[str, QtGui.QAction] = {}
+        self.tool_actions: dict[str, QtGui.QAction] = {}
         self._build_menus()
         self.statusBar().showMessage(f"Rendering with {self.viewport.presenter.adapter_name}")
         self.viewport.canvas.setFocus()
@@ -42,6 +51,8 @@ class MainWindow(QtWidgets.QMainWindow):
         file_menu.addSeparator()
         self._action(file_menu, "quit", "&Quit", QtGui.QKeySequence.StandardKey.Quit, self.close)
 
+        self._build_edit_menu()
+        self._build_tools_menu()
         view_menu = self.menuBar().addMenu("&View")
         toolbar = self.addToolBar("View")
         toolbar.setObjectName("view toolbar")
@@ -62,7 +73,45 @@ class MainWindow(QtWidgets.QMainWindow):
         view_menu.addSeparator()
         freeze = self._toggle(view_menu, "freeze", "&Freeze Culling", "F7", False, self.viewport.set_culling_frozen)
         toolbar.addAction(freeze)
-        view_menu.addAction(self.stats.toggleViewAction())
+        view_menu.addSeparator()
+        for dock in (self.stats, *self.docks.values()):
+            view_menu.addAction(dock.toggleViewAction())
+
+    def _build_edit_menu(self) -> None:
+        menu = self.menuBar().addMenu("&Edit")
+        stack = self.editing.undo_stack
+        undo = stack.createUndoAction(self, "&Undo")
+        undo.setObjectName("undo")
+        undo.setShortcuts([QtGui.QKeySequence("Ctrl+Z")])
+        redo = stack.createRedoAction(self, "&Redo")
+        redo.setObjectName("redo")
+        redo.setShortcuts([QtGui.QKeySequence("Ctrl+Shift+Z"), QtGui.QKeySequence("Ctrl+Y")])
+        menu.addActions([undo, redo])
+        menu.addSeparator()
+        self._action(menu, "abort", "&Cancel Stroke", "Esc", self.editing.abort_stroke)
+
+    def _build_tools_menu(self) -> None:
+        menu = self.menuBar().addMenu("&Tools")
+        toolbar = self.addToolBar("Tools")
+        toolbar.setObjectName("tools toolbar")
+        group = QtGui.QActionGroup(self)
+        for name, text, shortcut in (("brush", "&Brush", "B"), ("light", "&Light", "T")):
+            action = self._toggle(menu, name, text, shortcut, name == "brush",
+                                  lambda on, n=name: on and self.editing.set_tool(n))
+            group.addAction(action)
+            toolbar.addAction(action)
+            self.tool_actions[name] = action
+            self.view_actions.pop(name)
+        self.editing.tool_changed.connect(lambda name: self.tool_actions[name].setChecked(True))
+        menu.addSeparator()
+        self._action(menu, "smaller", "Smaller Brush", "[", lambda: self._step_radius(-1))
+        self._action(menu, "bigger", "Bigger Brush", "]", lambda: self._step_radius(1))
+        blocks = menu.addMenu("Block")
+        blocks.addActions(self.docks["palette"].widget().number_shortcuts(self))
+
+    def _step_radius(self, step: int) -> None:
+        panel = self.docks["brush"].widget()
+        panel.radius.setValue(panel.radius.value() + step)
 
     def _action(self, menu, name, text, shortcut, slot) -> QtGui.QAction:
         action = QtGui.QAction(text, self)

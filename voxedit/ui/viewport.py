@@ -1,9 +1,10 @@
 """The 3-D viewport: rendercanvas's Qt widget, the fly camera and the frame loop.
 
 Keys held down move the camera on a 60 Hz timer by speed x elapsed time, so
-movement does not depend on the frame rate. Dragging looks around; the wheel
-changes the flying speed. Frames are drawn on demand: after input, after a
-world change, and while keys are held.
+movement does not depend on the frame rate. Dragging with the right (or
+middle) button looks around; the left button goes to the active tool; the
+wheel changes the flying speed. Frames are drawn on demand: after input,
+when new meshes arrive, and while keys are held.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from rendercanvas.qt import QRenderWidget
 from voxedit.camera import Camera
 from voxedit.render.presenter import CanvasPresenter
 from voxedit.render.renderer import FrameStats, RenderSettings
+from voxedit.ui.executor import QThreadPoolExecutor
 from voxedit.world import World
 
 MOVE_KEYS = {
@@ -31,6 +33,17 @@ MOVE_KEYS = {
 }
 LOOK_DEGREES_PER_PIXEL = 0.25
 SPEED_RANGE = (1.0, 400.0)
+LEFT, LOOK_BUTTONS = 1, (2, 3)
+
+
+class Tool:
+    """What the left button does; the edit controller's tools implement it."""
+
+    def press(self, x: float, y: float) -> None: ...
+    def drag(self, x: float, y: float) -> None: ...
+    def release(self) -> None: ...
+    def hover(self, x: float, y: float) -> None: ...
+    def abort(self) -> None: ...
 
 
 class Viewport(QtCore.QObject):
@@ -42,7 +55,9 @@ class Viewport(QtCore.QObject):
         super().__init__(parent)
         self.canvas = QRenderWidget(parent, present_method="bitmap", update_mode="ondemand", max_fps=60)
         self.canvas.setMinimumSize(320, 200)
-        self.presenter = CanvasPresenter(self.canvas, world)
+        self.executor = QThreadPoolExecutor()
+        self.presenter = CanvasPresenter(self.canvas, world, self.executor, on_meshes=self.request_draw)
+        self.tool: Tool | None = None
         self.camera = camera or Camera()
         self.settings = RenderSettings()
         self.cull_camera: Camera | None = None  # set while culling is frozen
@@ -61,7 +76,6 @@ class Viewport(QtCore.QObject):
         self._timer.timeout.connect(self._on_timer_tick)
         self._timer.start()
         self._world = world
-        world.add_listener(self._on_world_changed)
         self.canvas.request_draw(self._draw_frame)
 
     # ---------------------------------------------------------------- frames
@@ -78,20 +92,24 @@ class Viewport(QtCore.QObject):
         self.last_stats = stats
         self.frame_drawn.emit(stats)
 
+    @property
+    def world(self) -> World:
+        return self._world
+
     def set_world(self, world: World) -> None:
-        self._world.remove_listener(self._on_world_changed)
         self._world = world
-        world.add_listener(self._on_world_changed)
         self.presenter.set_world(world)
         self.request_draw()
 
-    def _on_world_changed(self, _keys) -> None:
-        self.request_draw()
+    @property
+    def mesh_jobs_pending(self) -> int:
+        return self.presenter.scheduler.pending
 
     def shutdown(self) -> None:
-        """Stop the timer and stop following the world: the canvas is going away."""
+        """Stop the timer, finish queued mesh jobs and stop following the world: the canvas is going away."""
         self._timer.stop()
-        self._world.remove_listener(self._on_world_changed)
+        self.presenter.scheduler.close()
+        self.executor.wait()
         self.canvas.close()
 
     def set_setting(self, name: str, value) -> None:
@@ -111,17 +129,34 @@ class Viewport(QtCore.QObject):
             if key in MOVE_KEYS:
                 (self._held.add if kind == "key_down" else self._held.discard)(key)
         elif kind == "pointer_down":
-            self._drag_from = (event["x"], event["y"])
-        elif kind == "pointer_move" and self._drag_from is not None and event.get("buttons"):
-            dx, dy = event["x"] - self._drag_from[0], event["y"] - self._drag_from[1]
-            self._drag_from = (event["x"], event["y"])
-            self.camera = self.camera.turned(dx * LOOK_DEGREES_PER_PIXEL, -dy * LOOK_DEGREES_PER_PIXEL)
-            self.request_draw()
+            if event.get("button") == LEFT and self.tool is not None:
+                self.tool.press(event["x"], event["y"])
+            elif event.get("button") in LOOK_BUTTONS:
+                self._drag_from = (event["x"], event["y"])
+        elif kind == "pointer_move":
+            self._on_pointer_move(event)
         elif kind == "pointer_up":
+            if event.get("button") == LEFT and self.tool is not None:
+                self.tool.release()
             self._drag_from = None
         elif kind == "wheel":
             factor = 1.25 if event["dy"] < 0 else 0.8
             self.speed = min(SPEED_RANGE[1], max(SPEED_RANGE[0], self.speed * factor))
+
+    def _on_pointer_move(self, event: dict) -> None:
+        buttons = event.get("buttons") or ()
+        if self._drag_from is not None and any(b in LOOK_BUTTONS for b in buttons):
+            dx, dy = event["x"] - self._drag_from[0], event["y"] - self._drag_from[1]
+            self._drag_from = (event["x"], event["y"])
+            self.camera = self.camera.turned(dx * LOOK_DEGREES_PER_PIXEL, -dy * LOOK_DEGREES_PER_PIXEL)
+            self.request_draw()
+        elif self.tool is not None:
+            (self.tool.drag if LEFT in buttons else self.tool.hover)(event["x"], event["y"])
+
+    def ray(self, x: float, y: float):
+        """(origin, direction) of the view ray through widget pixel (x, y)."""
+        width, height = self.canvas.get_logical_size()
+        return self.camera.ray(x, y, width, height)
 
     def _on_timer_tick(self) -> None:
         now = time.perf_counter()

@@ -1,0 +1,86 @@
+"""The one path every edit takes, and the undoable record it leaves.
+
+`commit` writes a box of new blocks, which relights the reachable window,
+bumps chunk versions and notifies the world's listeners (the mesh
+scheduler). It returns an `Edit` that keeps only the changed cells with
+their old and new blocks, so undo and redo go through the same path.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from voxedit.world import ChunkKey, World
+
+
+@dataclass
+class Edit:
+    """The changed cells of one box: flat indices into it, old and new blocks."""
+
+    lo: tuple[int, int, int]
+    shape: tuple[int, int, int]
+    cells: np.ndarray
+    old: np.ndarray
+    new: np.ndarray
+    chunks: set[ChunkKey] = field(default_factory=set)
+
+    @property
+    def changed(self) -> int:
+        return len(self.cells)
+
+    def undo(self, world: World) -> set[ChunkKey]:
+        """Put the old blocks back; returns (and remembers) the chunks to remesh."""
+        return self._write(world, self.old)
+
+    def redo(self, world: World) -> set[ChunkKey]:
+        return self._write(world, self.new)
+
+    def _write(self, world: World, values: np.ndarray) -> set[ChunkKey]:
+        if not self.changed:
+            return set()
+        hi = tuple(a + s for a, s in zip(self.lo, self.shape))
+        box = world.get_region(self.lo, hi)
+        box.reshape(-1)[self.cells] = values
+        self.chunks = world.set_region(self.lo, box)
+        return self.chunks
+
+
+@dataclass
+class EditGroup:
+    """Several edits that undo and redo as one (a brush stroke, a mirrored dab)."""
+
+    edits: list[Edit] = field(default_factory=list)
+
+    def add(self, edit: Edit) -> None:
+        if edit.changed:
+            self.edits.append(edit)
+
+    @property
+    def changed(self) -> int:
+        return sum(e.changed for e in self.edits)
+
+    @property
+    def chunks(self) -> set[ChunkKey]:
+        return set().union(*(e.chunks for e in self.edits))
+
+    def undo(self, world: World) -> set[ChunkKey]:
+        return set().union(*(e.undo(world) for e in reversed(self.edits)))
+
+    def redo(self, world: World) -> set[ChunkKey]:
+        return set().union(*(e.redo(world) for e in self.edits))
+
+
+def commit(world: World, lo, old: np.ndarray, new: np.ndarray) -> Edit:
+    """Write `new` at `lo` where it differs from `old` (what the box held) and record it."""
+    changed = np.flatnonzero(old.reshape(-1) != new.reshape(-1))
+    edit = Edit(tuple(lo), old.shape, changed, old.reshape(-1)[changed], new.reshape(-1)[changed])
+    if edit.changed:
+        # write the smallest box around the changes, not the whole brush box
+        coords = np.unravel_index(changed, old.shape)
+        box_lo = [int(c.min()) for c in coords]
+        box_hi = [int(c.max()) + 1 for c in coords]
+        inner = tuple(slice(a, b) for a, b in zip(box_lo, box_hi))
+        edit.chunks = world.set_region(tuple(lo[i] + box_lo[i] for i in range(3)), new[inner])
+    return edit

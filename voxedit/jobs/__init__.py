@@ -1,0 +1,9 @@
+"""Background work: immutable mesh requests, an Executor protocol, a scheduler that drops stale results.
+
+This layer imports neither Qt nor wgpu: the window supplies a QThreadPool
+executor, tests and `voxedit render` the synchronous one.
+"""
+
+from voxedit.jobs.mesh_jobs import Executor, MeshRequest, MeshResult, MeshScheduler, SyncExecutor, run_mesh_job
+
+__all__ = ["Executor", "MeshRequest", "MeshResult", "MeshScheduler", "SyncExecutor", "run_mesh_job"]

@@ -41,13 +41,11 @@ def pick(world: World, origin, direction, max_distance: float = 256.0) -> Hit | 
     length = float(np.linalg.norm(direction))
     if length == 0:
         return None
-    d = direction / length
+    d = [float(v) if abs(v) > 1e-12 else 0.0 for v in direction / length]
     cell = [math.floor(c) for c in origin]
     step = [1 if v > 0 else -1 for v in d]
     # ray distance to the first boundary on each axis, and between boundaries
-    t_max = [
-        ((cell[i] + (step[i] > 0) - origin[i]) / d[i]) if d[i] != 0 else math.inf for i in range(3)
-    ]
+    t_max = [((cell[i] + (step[i] > 0) - origin[i]) / d[i]) if d[i] != 0 else math.inf for i in range(3)]
     t_delta = [abs(1 / d[i]) if d[i] != 0 else math.inf for i in range(3)]
     distance = 0.0
     face = None

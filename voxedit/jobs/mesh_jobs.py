@@ -58,12 +58,19 @@ class SyncExecutor:
 
 def run_mesh_job(request: MeshRequest) -> MeshResult:
     """Mesh and pack one snapshot; touches nothing shared, so any thread may run it."""
-    rows, faces, filled = mesh_padded(request.blocks, request.light, CHUNK_SIZE, OPAQUE,
-                                      method_code(request.method), True)
+    rows, faces, filled = mesh_padded(
+        request.blocks, request.light, CHUNK_SIZE, OPAQUE, method_code(request.method), True
+    )
     quads = as_quads(rows)
     see_through = ALPHA[quads["block"]] < 1  # drawn blended, after everything opaque
-    return MeshResult(request.key, request.version, pack_quads(quads[~see_through]),
-                      pack_quads(quads[see_through]), 6 * int(filled), int(faces))
+    return MeshResult(
+        request.key,
+        request.version,
+        pack_quads(quads[~see_through]),
+        pack_quads(quads[see_through]),
+        6 * int(filled),
+        int(faces),
+    )
 
 
 def _mesh_or_drop(request: MeshRequest) -> MeshResult:

@@ -96,8 +96,9 @@ class MainWindow(QtWidgets.QMainWindow):
         toolbar.setObjectName("tools toolbar")
         group = QtGui.QActionGroup(self)
         for name, text, shortcut in (("brush", "&Brush", "B"), ("light", "&Light", "T")):
-            action = self._toggle(menu, name, text, shortcut, name == "brush",
-                                  lambda on, n=name: on and self.editing.set_tool(n))
+            action = self._toggle(
+                menu, name, text, shortcut, name == "brush", lambda on, n=name: on and self.editing.set_tool(n)
+            )
             group.addAction(action)
             toolbar.addAction(action)
             self.tool_actions[name] = action

@@ -1,0 +1,114 @@
+"""Editing through the real window: clicks, the palette, undo, lights and strokes."""
+
+import threading
+
+import numpy as np
+import pytest
+from PySide6 import QtCore
+
+from voxedit.blocks import block_id
+from voxedit.camera import Camera
+from voxedit.ui.executor import QThreadPoolExecutor
+from voxedit.ui.main_window import MainWindow
+from voxedit.world import World
+
+STONE, DIRT, TORCH = block_id("stone"), block_id("dirt"), block_id("torch")
+
+
+@pytest.fixture
+def window(qtbot):
+    world = World()
+    world.set_region((0, 10, 0), np.full((32, 1, 32), STONE, np.uint8))  # a floor at y = 10
+    win = MainWindow(world, camera=Camera(x=8.5, y=30.0, z=8.5, yaw=0.0, pitch=-89.9))
+    qtbot.addWidget(win)
+    win.resize(900, 600)
+    win.show()
+    qtbot.waitUntil(lambda: win.viewport.frames_drawn >= 1, timeout=20_000)
+    win.docks["brush"].widget().radius.setValue(0)
+    yield win
+    win.close()
+
+
+def centre(window) -> QtCore.QPoint:
+    canvas = window.viewport.canvas
+    return QtCore.QPoint(canvas.width() // 2, canvas.height() // 2)
+
+
+def click(qtbot, window, pos=None):
+    qtbot.mouseClick(window.viewport.canvas, QtCore.Qt.MouseButton.LeftButton, pos=pos or centre(window))
+
+
+def test_click_adds_a_block_on_the_face_under_the_cursor(qtbot, window):
+    click(qtbot, window)
+    qtbot.waitUntil(lambda: window.viewport.world.get_voxel(8, 11, 8) == STONE, timeout=5_000)
+    assert window.editing.undo_stack.count() == 1
+
+
+def test_palette_choice_changes_what_is_placed(qtbot, window):
+    window.docks["palette"].widget().buttons[DIRT].click()
+    click(qtbot, window)
+    qtbot.waitUntil(lambda: window.viewport.world.get_voxel(8, 11, 8) == DIRT, timeout=5_000)
+
+
+def test_number_key_picks_a_block(qtbot, window):
+    qtbot.keyClick(window.viewport.canvas, QtCore.Qt.Key.Key_2)  # the second block: dirt
+    assert window.editing.brush.block == DIRT
+    assert window.docks["palette"].widget().buttons[DIRT].isChecked()
+
+
+def test_ctrl_z_restores_and_ctrl_y_redoes(qtbot, window):
+    click(qtbot, window)
+    qtbot.waitUntil(lambda: window.viewport.world.get_voxel(8, 11, 8) == STONE, timeout=5_000)
+    qtbot.keyClick(window.viewport.canvas, QtCore.Qt.Key.Key_Z, QtCore.Qt.KeyboardModifier.ControlModifier)
+    assert window.viewport.world.get_voxel(8, 11, 8) == 0
+    qtbot.keyClick(window.viewport.canvas, QtCore.Qt.Key.Key_Y, QtCore.Qt.KeyboardModifier.ControlModifier)
+    assert window.viewport.world.get_voxel(8, 11, 8) == STONE
+
+
+def test_placing_a_torch_raises_block_light_nearby(qtbot, window):
+    world = window.viewport.world
+    assert world.blocklight(8, 11, 10) == 0
+    window.docks["light"].widget().use.click()
+    click(qtbot, window)
+    qtbot.waitUntil(lambda: world.get_voxel(8, 11, 8) == TORCH, timeout=5_000)
+    assert world.blocklight(8, 11, 8) == 14 and world.blocklight(8, 11, 10) == 12
+    window.docks["light"].widget().remove.setChecked(True)
+    click(qtbot, window)
+    qtbot.waitUntil(lambda: world.get_voxel(8, 11, 8) == 0, timeout=5_000)
+    assert world.blocklight(8, 11, 10) == 0
+
+
+def test_a_drag_stroke_is_one_undo_step(qtbot, window):
+    canvas = window.viewport.canvas
+    start = centre(window)
+    qtbot.mousePress(canvas, QtCore.Qt.MouseButton.LeftButton, pos=start)
+    for dx in range(0, 200, 20):
+        qtbot.mouseMove(canvas, start + QtCore.QPoint(dx, 0))
+        qtbot.wait(20)
+    qtbot.mouseRelease(canvas, QtCore.Qt.MouseButton.LeftButton, pos=start + QtCore.QPoint(200, 0))
+    world = window.viewport.world
+    qtbot.waitUntil(lambda: window.editing.undo_stack.count() == 1, timeout=5_000)
+    placed = int((world.get_region((0, 11, 0), (32, 12, 32)) == STONE).sum())
+    assert placed >= 3
+    window.editing.undo_stack.undo()
+    assert (world.get_region((0, 11, 0), (32, 12, 32)) == STONE).sum() == 0
+
+
+def test_edits_are_remeshed_in_the_background_and_drawn(qtbot, window):
+    before = window.viewport.last_stats.triangles
+    window.docks["brush"].widget().radius.setValue(3)
+    click(qtbot, window)
+    qtbot.waitUntil(
+        lambda: window.viewport.mesh_jobs_pending == 0 and window.viewport.world.get_voxel(8, 12, 8) != 0,
+        timeout=10_000,
+    )
+    window.viewport.canvas.force_draw()
+    assert window.viewport.last_stats.triangles > before
+
+
+def test_pool_jobs_run_off_the_main_thread(qtbot):
+    executor = QThreadPoolExecutor()
+    threads = []
+    executor.submit(threading.get_ident, threads.append)
+    qtbot.waitUntil(lambda: len(threads) == 1, timeout=5_000)
+    assert threads[0] != threading.get_ident()

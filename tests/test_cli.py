@@ -46,4 +46,7 @@ def test_bench_quick_prints_targets_beside_figures():
     assert any("mesh_chunk greedy+AO+light, terrain chunk" in line and "<= 150" in line for line in lines)
     assert any("torch" in line and "<= 1000" in line for line in lines)
     assert any("frame time, greedy meshes" in line for line in lines)
+    assert any("radius-4 sphere" in line and "<= 8" in line for line in lines)
+    assert any("radius-8 sphere" in line and "<= 30" in line for line in lines)
+    assert any("place or remove a torch" in line and "<= 5" in line for line in lines)
     assert any("triangles drawn, culled meshes" in line for line in lines)

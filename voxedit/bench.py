@@ -144,6 +144,31 @@ def render_rows(radius: int, frames: int) -> list[Row]:
     return rows
 
 
+def edit_rows(repeat: int) -> list[Row]:
+    """Edit-to-drawable latency: brush apply, relight, remesh and pack every affected chunk, upload.
+
+    Meshing runs on the calling thread (the synchronous executor), so the time
+    is the whole path from click to GPU buffer. The spot is a chunk corner
+    just above the hills, so the sky heights change too.
+    """
+    from voxedit.edit import Brush
+    from voxedit.render.offscreen import OffscreenRenderer
+
+    world = hills_world()
+    OffscreenRenderer(world)  # follows the world: every edit is remeshed and uploaded before apply returns
+    corner = (32, 64, 32)
+    rows = []
+    for radius, target in ((4, 8), (8, 30)):
+        add, remove = Brush("sphere", radius, "add", "stone"), Brush("sphere", radius, "remove")
+        ms = median_us(lambda a=add, r=remove: (a.apply(world, corner), r.apply(world, corner)), repeat) / 2000
+        rows.append(_row(f"edit to drawable, radius-{radius} sphere at a chunk corner", ms, "ms", target))
+    torch_on, torch_off = Brush("cube", 0, "add", "torch"), Brush("cube", 0, "remove")
+    spot = (32, 60, 31)
+    ms = median_us(lambda: (torch_on.apply(world, spot), torch_off.apply(world, spot)), repeat) / 2000
+    rows.append(_row("edit to drawable, place or remove a torch", ms, "ms", 5))
+    return rows
+
+
 def format_table(rows: list[Row]) -> str:
     width = max(len(r.name) for r in rows)
     lines = [f"{'benchmark':<{width}}  {'median':>12}  {'unit':<8} {'target':<10} ok", "-" * (width + 40)]
@@ -162,6 +187,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     rows = core_rows(repeat=5 if args.quick else 200)
     if not args.no_render:
+        rows += edit_rows(repeat=5 if args.quick else 30)
         rows += render_rows(radius=2 if args.quick else 8, frames=3 if args.quick else 20)
     print(json.dumps([asdict(r) for r in rows], indent=1) if args.json else format_table(rows))
     return 0

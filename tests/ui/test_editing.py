@@ -112,3 +112,14 @@ def test_pool_jobs_run_off_the_main_thread(qtbot):
     executor.submit(threading.get_ident, threads.append)
     qtbot.waitUntil(lambda: len(threads) == 1, timeout=5_000)
     assert threads[0] != threading.get_ident()
+
+
+def test_mirror_x_repeats_the_dab_across_the_plane(qtbot, window):
+    panel = window.docks["brush"].widget()
+    panel.mirror_x_at.setValue(12)
+    panel.mirror_x.setChecked(True)
+    click(qtbot, window)
+    world = window.viewport.world
+    qtbot.waitUntil(lambda: world.get_voxel(8, 11, 8) == STONE, timeout=5_000)
+    assert world.get_voxel(16, 11, 8) == STONE  # 8 mirrored across x = 12
+    assert window.editing.undo_stack.count() == 1

@@ -57,6 +57,12 @@ class World:
     height = WORLD_HEIGHT
 
     def __init__(self) -> None:
+        #: the file this world was last saved to or opened from (None: never saved)
+        self.path: str | None = None
+        #: what the world file keeps beside the chunks: seed, generator settings, camera, render settings
+        self.metadata: dict = {}
+        #: chunks whose blocks or light changed since the last save
+        self.unsaved_chunks: set[ChunkKey] = set()
         self._chunks: dict[ChunkKey, Chunk] = {}
         self._block_pool = ChunkPool()
         self._light_pool = ChunkPool()
@@ -191,6 +197,42 @@ class World:
                 stored = getattr(self._chunk_for_write(key), layer)
                 stored.writable()[src] = values[dst]
                 stored.compact()
+                self.unsaved_chunks.add(key)
+
+    # ---------------------------------------------------------------- saving
+    @property
+    def modified(self) -> bool:
+        """Whether anything changed since the last save."""
+        return bool(self.unsaved_chunks)
+
+    def mark_saved(self, path) -> None:
+        self.path = str(path)
+        self.unsaved_chunks.clear()
+
+    def load_chunk(self, key: ChunkKey, blocks: np.ndarray | int, light: np.ndarray | int) -> None:
+        """Put a stored chunk in place as it was saved: no relight, no change events
+        (call `rebuild_heights` once every chunk is in)."""
+        chunk = self._chunk_for_write(key)
+        for layer, value in ((chunk.blocks, blocks), (chunk.light, light)):
+            if isinstance(value, np.ndarray):
+                layer.writable()[:] = value
+                layer.compact()
+            else:
+                layer.value = int(value)
+
+    def rebuild_heights(self) -> None:
+        """Recompute every column's sky height from the stored blocks."""
+        self._heights.clear()
+        for cx, cz in {(k[0], k[2]) for k in self._chunks}:
+            column = self.gather(
+                (cx * CHUNK_SIZE, 0, cz * CHUNK_SIZE),
+                ((cx + 1) * CHUNK_SIZE, WORLD_HEIGHT, (cz + 1) * CHUNK_SIZE),
+                "blocks",
+            )
+            solid = OPAQUE[column].astype(bool)
+            tops = np.where(solid.any(axis=1), WORLD_HEIGHT - np.argmax(solid[:, ::-1, :], axis=1), 0)
+            if tops.any():
+                self._heights[(cx, cz)] = tops.astype(np.int16)
 
     # -------------------------------------------------------------- heightmap
     def heights(self, lo_xz: tuple[int, int], hi_xz: tuple[int, int]) -> np.ndarray:

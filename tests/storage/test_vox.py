@@ -1,0 +1,139 @@
+"""MagicaVoxel .vox: round trips, hand-made files for each chunk type, and real MagicaVoxel files."""
+
+import struct
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from voxedit.vox import VoxFormatError, default_palette, read_vox, write_vox
+
+SHARED_VOX = Path(__file__).resolve().parents[3] / "shared" / "data" / "vox"
+
+
+def chunk(cid: bytes, content: bytes = b"", children: bytes = b"") -> bytes:
+    return cid + struct.pack("<ii", len(content), len(children)) + content + children
+
+
+def string(text: str) -> bytes:
+    return struct.pack("<i", len(text)) + text.encode()
+
+
+def dictionary(items: dict) -> bytes:
+    return struct.pack("<i", len(items)) + b"".join(string(k) + string(v) for k, v in items.items())
+
+
+def vox_file(*children: bytes) -> bytes:
+    return b"VOX " + struct.pack("<i", 150) + chunk(b"MAIN", b"", b"".join(children))
+
+
+def model(size, voxels) -> bytes:
+    xyzi = b"".join(struct.pack("<4B", *v) for v in voxels)
+    return chunk(b"SIZE", struct.pack("<3i", *size)) + chunk(b"XYZI", struct.pack("<i", len(voxels)) + xyzi)
+
+
+def test_round_trip(tmp_path):
+    rng = np.random.default_rng(0)
+    voxels = (rng.random((7, 5, 9)) < 0.3).astype(np.uint8) * rng.integers(1, 256, (7, 5, 9)).astype(np.uint8)
+    palette = rng.integers(0, 256, (256, 4)).astype(np.uint8)
+    palette[0] = 0
+    write_vox(tmp_path / "m.vox", voxels, palette)
+    [(back, back_palette)] = read_vox(tmp_path / "m.vox")
+    np.testing.assert_array_equal(back, voxels)
+    np.testing.assert_array_equal(back_palette[1:], palette[1:])
+
+
+def test_write_checks_its_input(tmp_path):
+    with pytest.raises(ValueError):
+        write_vox(tmp_path / "x.vox", np.zeros((257, 1, 1), np.uint8), default_palette())
+    with pytest.raises(ValueError):
+        write_vox(tmp_path / "x.vox", np.zeros((2, 2, 2), np.uint8), np.zeros((255, 4), np.uint8))
+
+
+def test_y_is_the_files_z_and_rgba_entry_i_is_index_i_plus_1(tmp_path):
+    rgba = bytes([10, 20, 30, 255]) + bytes(4 * 255)
+    data = vox_file(model((2, 3, 4), [(1, 2, 3, 1)]), chunk(b"RGBA", rgba))
+    (tmp_path / "a.vox").write_bytes(data)
+    [(voxels, palette)] = read_vox(tmp_path / "a.vox")
+    assert voxels.shape == (2, 4, 3) and voxels[1, 3, 2] == 1
+    assert tuple(palette[1]) == (10, 20, 30, 255)
+
+
+def test_no_rgba_chunk_means_the_default_palette(tmp_path):
+    (tmp_path / "a.vox").write_bytes(vox_file(model((1, 1, 1), [(0, 0, 0, 1)])))
+    [(_, palette)] = read_vox(tmp_path / "a.vox")
+    assert tuple(palette[1]) == (255, 255, 255, 255) and tuple(palette[255]) == (0x11, 0x11, 0x11, 255)
+
+
+def test_scene_graph_places_models_and_hides_hidden_layers(tmp_path):
+    identity = {}
+    turn = {"_r": str(1 | (0 << 2) | (1 << 4)), "_t": "0 0 0"}  # x <- y, y <- -x: a quarter turn about z
+    nodes = (
+        chunk(b"nTRN", struct.pack("<i", 0) + dictionary({}) + struct.pack("<4i", 1, -1, -1, 1) + dictionary({}))
+        + chunk(b"nGRP", struct.pack("<i", 1) + dictionary({}) + struct.pack("<4i", 3, 2, 4, 6))
+        + chunk(
+            b"nTRN",
+            struct.pack("<i", 2)
+            + dictionary({"_name": "moved"})
+            + struct.pack("<4i", 3, -1, 0, 1)
+            + dictionary({"_t": "10 20 30"}),
+        )
+        + chunk(b"nSHP", struct.pack("<i", 3) + dictionary({}) + struct.pack("<ii", 1, 0) + dictionary({}))
+        + chunk(b"nTRN", struct.pack("<i", 4) + dictionary({}) + struct.pack("<4i", 5, -1, 1, 1) + dictionary(turn))
+        + chunk(b"nSHP", struct.pack("<i", 5) + dictionary({}) + struct.pack("<ii", 1, 1) + dictionary(identity))
+        + chunk(b"nTRN", struct.pack("<i", 6) + dictionary({}) + struct.pack("<4i", 7, -1, 2, 1) + dictionary({}))
+        + chunk(b"nSHP", struct.pack("<i", 7) + dictionary({}) + struct.pack("<ii", 1, 0) + dictionary({}))
+        + chunk(b"LAYR", struct.pack("<i", 2) + dictionary({"_hidden": "1"}) + struct.pack("<i", -1))
+        + chunk(b"MATL", struct.pack("<i", 1) + dictionary({"_type": "_metal"}))
+        + chunk(b"rOBJ", dictionary({"_type": "_bg"}))  # unknown to the reader: skipped
+    )
+    data = vox_file(model((2, 2, 2), [(0, 0, 0, 5)]), model((3, 1, 1), [(0, 0, 0, 7), (2, 0, 0, 8)]), nodes)
+    (tmp_path / "s.vox").write_bytes(data)
+    models = read_vox(tmp_path / "s.vox")
+    assert len(models) == 2  # the third shape sits on a hidden layer
+    moved, turned = models
+    assert moved.name == "moved" and moved.position == (10 - 1, 30 - 1, 20 - 1)  # anchored at the box centre
+    assert moved.voxels[0, 0, 0] == 5
+    assert turned.voxels.shape == (1, 1, 3)  # the 3-long model now runs along the file's y (our z)
+    assert sorted(turned.voxels.reshape(-1).tolist()) == [0, 7, 8]
+
+
+@pytest.mark.parametrize("data", [b"", b"VOX", b"RIFF" + bytes(20), vox_file(chunk(b"SIZE", b"\x01"))])
+def test_damaged_files_raise(tmp_path, data):
+    (tmp_path / "bad.vox").write_bytes(data)
+    with pytest.raises(VoxFormatError):
+        read_vox(tmp_path / "bad.vox")
+
+
+def test_truncated_real_file_raises(tmp_path):
+    data = (
+        (SHARED_VOX / "chr_knight.vox").read_bytes()
+        if SHARED_VOX.is_dir()
+        else vox_file(model((4, 4, 4), [(1, 1, 1, 1)] * 40))
+    )
+    (tmp_path / "cut.vox").write_bytes(data[: len(data) // 2])
+    with pytest.raises(VoxFormatError, match="truncated"):
+        read_vox(tmp_path / "cut.vox")
+
+
+needs_shared = pytest.mark.skipif(not SHARED_VOX.is_dir(), reason=f"{SHARED_VOX} (shared/data/vox) is absent")
+
+
+@needs_shared
+def test_real_knight_reads_to_one_model_with_its_voxels_and_colours():
+    [(voxels, palette)] = read_vox(SHARED_VOX / "chr_knight.vox")
+    assert voxels.shape == (20, 20, 21)  # SIZE 20 x 21 x 20, z up -> y up
+    assert int((voxels > 0).sum()) == 398
+    used = np.unique(voxels[voxels > 0])
+    assert (palette[used, 3] == 255).all()  # every colour it uses is opaque
+    assert len(used) > 5
+
+
+@needs_shared
+def test_real_scene_places_many_models_on_visible_layers():
+    models = read_vox(SHARED_VOX / "test_multiple_model_scene.vox")
+    assert len(models) == 104
+    assert sum(int((m.voxels > 0).sum()) for m in models) == 12926
+    positions = {m.position for m in models}
+    assert len(positions) > 50  # placed apart by their transforms, not stacked at the origin
+    assert all(m.palette.shape == (256, 4) for m in models)

@@ -1,0 +1,225 @@
+"""The world file: round trips, incremental saves, kills mid-save, and damaged input."""
+
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from voxedit.blocks import block_id
+from voxedit.storage import FORMAT_VERSION, WorldFileError, open_world, save_world
+from voxedit.world import World
+
+STONE, TORCH = block_id("stone"), block_id("torch")
+LO, HI = (-40, 0, -40), (70, 256, 70)
+
+
+def sample_world() -> World:
+    world = World()
+    world.set_region((-20, 30, -20), np.random.default_rng(1).choice([0, STONE, STONE], (60, 20, 60)).astype(np.uint8))
+    world.set_voxel(5, 55, 5, "torch")
+    world.set_voxel(-30, 200, 40, "glowstone")
+    world.metadata.update(
+        seed=7,
+        camera={"x": 1.5, "y": 80.0, "z": -3.0, "yaw": 10.0, "pitch": -5.0},
+        render={"ao": True, "overlay": "none"},
+    )
+    return world
+
+
+def assert_same_world(a: World, b: World):
+    np.testing.assert_array_equal(a.get_region(LO, HI), b.get_region(LO, HI))
+    for x, y in zip(a.get_light_region(LO, HI), b.get_light_region(LO, HI)):
+        np.testing.assert_array_equal(x, y)
+
+
+def test_round_trip_keeps_voxels_light_torches_and_metadata(tmp_path):
+    world = sample_world()
+    path = tmp_path / "w.voxw"
+    save_world(world, path)
+    back = open_world(path)
+    assert_same_world(world, back)
+    assert back.blocklight(5, 55, 5) == 14
+    assert back.metadata["seed"] == 7 and back.metadata["camera"]["yaw"] == 10.0
+    assert not back.modified and back.path == str(path)
+
+
+def test_opened_world_keeps_lighting_correctly_after_edits(tmp_path):
+    world = sample_world()
+    save_world(world, tmp_path / "w.voxw")
+    back = open_world(tmp_path / "w.voxw")
+    for w in (world, back):
+        w.set_region((0, 45, 0), np.zeros((4, 10, 4), np.uint8))  # a skylight through the roof
+        w.set_voxel(5, 55, 5, "air")
+    assert_same_world(world, back)
+
+
+def test_saving_writes_only_changed_chunks(tmp_path):
+    world = sample_world()
+    path = tmp_path / "w.voxw"
+    save_world(world, path)
+    assert not world.modified
+    world.set_voxel(60, 10, 60, "stone")
+    assert world.unsaved_chunks == {(1, 0, 1)}
+    connection = sqlite3.connect(path)
+    connection.execute(
+        "CREATE TRIGGER count_writes AFTER INSERT ON chunks BEGIN "
+        "INSERT OR REPLACE INTO meta VALUES ('writes', coalesce((SELECT value FROM meta "
+        "WHERE key = 'writes'), 0) + 1); END"
+    )
+    connection.commit()
+    connection.close()
+    save_world(world, path)
+    assert sqlite3.connect(path).execute("SELECT value FROM meta WHERE key = 'writes'").fetchone()[0] == "1"
+    assert open_world(path).get_voxel(60, 10, 60) == STONE
+
+
+def test_save_as_writes_everything_to_a_new_file(tmp_path):
+    world = sample_world()
+    save_world(world, tmp_path / "a.voxw")
+    world.set_voxel(1, 1, 1, "stone")
+    save_world(world, tmp_path / "b.voxw")
+    assert_same_world(world, open_world(tmp_path / "b.voxw"))
+    assert open_world(tmp_path / "a.voxw").get_voxel(1, 1, 1) == 0
+    assert world.path == str(tmp_path / "b.voxw")
+
+
+KILL_SCRIPT = """
+import sys, numpy as np
+from voxedit.storage import save_world
+from voxedit.world import World
+path = sys.argv[1]
+world = World()
+for n in range(1, 1000):
+    # save n writes the value n % 200 + 1 into every cell of 6 x 6 chunks and records n
+    world.set_region((0, 0, 0), np.full((192, 32, 192), 1 + n % 5, np.uint8))
+    world.metadata["save"] = n
+    save_world(world, path)
+    print(n, flush=True)
+"""
+
+
+def test_a_save_killed_at_any_moment_leaves_the_last_completed_save(tmp_path):
+    path = tmp_path / "k.voxw"
+    rng = np.random.default_rng(4)
+    for trial in range(6):
+        process = subprocess.Popen([sys.executable, "-c", KILL_SCRIPT, str(path)], stdout=subprocess.PIPE, text=True)
+        first = process.stdout.readline()  # at least one save completed
+        assert first.strip()
+        time.sleep(float(rng.uniform(0.0, 0.6)))
+        os.kill(process.pid, signal.SIGKILL)
+        process.wait()
+        world = open_world(path)
+        n = world.metadata["save"]
+        blocks = world.get_region((0, 0, 0), (192, 32, 192))
+        assert (blocks == 1 + n % 5).all(), f"trial {trial}: a mix of saves (meta says save {n})"
+
+
+def write_bytes(path, data):
+    path.write_bytes(data)
+    return path
+
+
+def test_missing_file_and_non_sqlite_file_are_rejected(tmp_path):
+    with pytest.raises(WorldFileError, match="does not exist"):
+        open_world(tmp_path / "nothing.voxw")
+    junk = write_bytes(tmp_path / "junk.voxw", b"this is not a database" * 100)
+    with pytest.raises(WorldFileError, match="not"):
+        open_world(junk)
+    assert junk.read_bytes() == b"this is not a database" * 100
+
+
+def test_truncated_file_is_rejected_without_changing_it(tmp_path):
+    save_world(sample_world(), tmp_path / "w.voxw")
+    data = (tmp_path / "w.voxw").read_bytes()
+    for cut in (100, len(data) // 3, len(data) - 1000):
+        truncated = write_bytes(tmp_path / f"t{cut}.voxw", data[:cut])
+        with pytest.raises(WorldFileError):
+            world = open_world(truncated)
+            assert_same_world(world, sample_world())  # a cut that loses nothing would still have to be right
+        assert truncated.read_bytes() == data[:cut]
+
+
+def test_newer_format_and_other_databases_are_rejected(tmp_path):
+    path = tmp_path / "w.voxw"
+    save_world(sample_world(), path)
+    connection = sqlite3.connect(path)
+    connection.execute("UPDATE meta SET value = ? WHERE key = 'format'", (str(FORMAT_VERSION + 1),))
+    connection.commit()
+    connection.close()
+    with pytest.raises(WorldFileError, match="newer voxedit"):
+        open_world(path)
+    other = tmp_path / "other.db"
+    sqlite3.connect(other).execute("CREATE TABLE t (x)").connection.commit()
+    with pytest.raises(WorldFileError, match="not a voxedit world"):
+        open_world(other)
+
+
+def test_corrupt_chunk_blob_is_rejected(tmp_path):
+    path = tmp_path / "w.voxw"
+    save_world(sample_world(), path)
+    connection = sqlite3.connect(path)
+    blob = connection.execute("SELECT blocks FROM chunks WHERE length(blocks) > 1 LIMIT 1").fetchone()[0]
+    connection.execute("UPDATE chunks SET blocks = ? WHERE blocks = ?", (blob[:10] + b"\xff" * 40 + blob[50:], blob))
+    connection.commit()
+    connection.close()
+    with pytest.raises(WorldFileError, match="damaged"):
+        open_world(path)
+
+
+def test_fuzzed_files_never_crash(tmp_path):
+    path = tmp_path / "w.voxw"
+    save_world(sample_world(), path)
+    data = bytearray(path.read_bytes())
+    rng = np.random.default_rng(11)
+    for trial in range(40):
+        fuzzed = bytearray(data)
+        for at in rng.integers(0, len(data), int(rng.integers(1, 40))):
+            fuzzed[at] = int(rng.integers(0, 256))
+        target = write_bytes(tmp_path / f"f{trial}.voxw", bytes(fuzzed))
+        try:
+            open_world(target)
+        except WorldFileError:
+            pass
+        assert target.read_bytes() == bytes(fuzzed)
+
+
+def test_read_only_folder_and_full_disk_raise_and_keep_the_last_save(tmp_path):
+    world = sample_world()
+    path = tmp_path / "w.voxw"
+    save_world(world, path)
+    saved = path.read_bytes()
+    folder = tmp_path / "ro"
+    folder.mkdir()
+    folder.chmod(0o500)
+    try:
+        if os.access(folder, os.W_OK):  # root ignores permissions: make the target a directory instead
+            (folder / "x.voxw.saving").mkdir()
+        with pytest.raises(WorldFileError, match="could not save"):
+            save_world(world, folder / "x.voxw")
+    finally:
+        folder.chmod(0o700)
+    # a full disk, as SQLite sees it: no page may be added
+    world.set_region((100, 0, 100), np.random.default_rng(3).integers(0, 3, (64, 64, 64)).astype(np.uint8))
+    connection = sqlite3.connect(path)
+    pages = connection.execute("PRAGMA page_count").fetchone()[0]
+    connection.close()
+    original_connect = sqlite3.connect
+
+    def connect_full(*args, **kwargs):
+        c = original_connect(*args, **kwargs)
+        c.execute(f"PRAGMA max_page_count = {pages}")
+        return c
+
+    sqlite3.connect = connect_full
+    try:
+        with pytest.raises(WorldFileError, match="full"):
+            save_world(world, path)
+    finally:
+        sqlite3.connect = original_connect
+    assert path.read_bytes() == saved
+    assert world.modified  # nothing was marked saved

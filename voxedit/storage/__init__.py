@@ -1,0 +1,8 @@
+"""Storage: the SQLite world file, MagicaVoxel .vox and glTF export (one module per format).
+
+This layer imports neither Qt nor wgpu.
+"""
+
+from voxedit.storage.world_file import FORMAT_VERSION, SUFFIX, WorldFileError, open_world, save_world
+
+__all__ = ["FORMAT_VERSION", "SUFFIX", "WorldFileError", "open_world", "save_world"]

@@ -1,0 +1,306 @@
+"""MagicaVoxel .vox reading and writing (RIFF-style chunks; see ephtracy/voxel-model).
+
+Models come out as uint8 arrays indexed [x, y, z] with y up: the file's z
+axis (its gravity direction) becomes y, and its y becomes z, as the format
+description suggests. 0 is empty, anything else a palette index; a palette
+is a (256, 4) RGBA array where entry i of the file's RGBA chunk is index
+i + 1. Files with a scene graph (nTRN, nGRP, nSHP) give one model per shape
+instance, rotated by and positioned at its accumulated transform; LAYR and
+MATL are read (hidden layers and nodes are left out); unknown chunks are
+skipped.
+
+The .vox reader is written here rather than taken from PyPI: the format is
+small and stable, and the packages there either lack the scene graph or
+bring heavy dependencies.
+"""
+
+from __future__ import annotations
+
+import struct
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+MAX_SIDE = 256
+VERSION = 150
+
+# MagicaVoxel's default palette, used when a file has no RGBA chunk: 0xAABBGGRR per index
+_DEFAULT_PALETTE_WORDS = """
+00000000 ffffffff ffccffff ff99ffff ff66ffff ff33ffff ff00ffff ffffccff ffccccff ff99ccff ff66ccff ff33ccff ff00ccff
+ffff99ff ffcc99ff ff9999ff ff6699ff ff3399ff ff0099ff ffff66ff ffcc66ff ff9966ff ff6666ff ff3366ff ff0066ff ffff33ff
+ffcc33ff ff9933ff ff6633ff ff3333ff ff0033ff ffff00ff ffcc00ff ff9900ff ff6600ff ff3300ff ff0000ff ffffffcc ffccffcc
+ff99ffcc ff66ffcc ff33ffcc ff00ffcc ffffcccc ffcccccc ff99cccc ff66cccc ff33cccc ff00cccc ffff99cc ffcc99cc ff9999cc
+ff6699cc ff3399cc ff0099cc ffff66cc ffcc66cc ff9966cc ff6666cc ff3366cc ff0066cc ffff33cc ffcc33cc ff9933cc ff6633cc
+ff3333cc ff0033cc ffff00cc ffcc00cc ff9900cc ff6600cc ff3300cc ff0000cc ffffff99 ffccff99 ff99ff99 ff66ff99 ff33ff99
+ff00ff99 ffffcc99 ffcccc99 ff99cc99 ff66cc99 ff33cc99 ff00cc99 ffff9999 ffcc9999 ff999999 ff669999 ff339999 ff009999
+ffff6699 ffcc6699 ff996699 ff666699 ff336699 ff006699 ffff3399 ffcc3399 ff993399 ff663399 ff333399 ff003399 ffff0099
+ffcc0099 ff990099 ff660099 ff330099 ff000099 ffffff66 ffccff66 ff99ff66 ff66ff66 ff33ff66 ff00ff66 ffffcc66 ffcccc66
+ff99cc66 ff66cc66 ff33cc66 ff00cc66 ffff9966 ffcc9966 ff999966 ff669966 ff339966 ff009966 ffff6666 ffcc6666 ff996666
+ff666666 ff336666 ff006666 ffff3366 ffcc3366 ff993366 ff663366 ff333366 ff003366 ffff0066 ffcc0066 ff990066 ff660066
+ff330066 ff000066 ffffff33 ffccff33 ff99ff33 ff66ff33 ff33ff33 ff00ff33 ffffcc33 ffcccc33 ff99cc33 ff66cc33 ff33cc33
+ff00cc33 ffff9933 ffcc9933 ff999933 ff669933 ff339933 ff009933 ffff6633 ffcc6633 ff996633 ff666633 ff336633 ff006633
+ffff3333 ffcc3333 ff993333 ff663333 ff333333 ff003333 ffff0033 ffcc0033 ff990033 ff660033 ff330033 ff000033 ffffff00
+ffccff00 ff99ff00 ff66ff00 ff33ff00 ff00ff00 ffffcc00 ffcccc00 ff99cc00 ff66cc00 ff33cc00 ff00cc00 ffff9900 ffcc9900
+ff999900 ff669900 ff339900 ff009900 ffff6600 ffcc6600 ff996600 ff666600 ff336600 ff006600 ffff3300 ffcc3300 ff993300
+ff663300 ff333300 ff003300 ffff0000 ffcc0000 ff990000 ff660000 ff330000 ff0000ee ff0000dd ff0000bb ff0000aa ff000088
+ff000077 ff000055 ff000044 ff000022 ff000011 ff00ee00 ff00dd00 ff00bb00 ff00aa00 ff008800 ff007700 ff005500 ff004400
+ff002200 ff001100 ffee0000 ffdd0000 ffbb0000 ffaa0000 ff880000 ff770000 ff550000 ff440000 ff220000 ff110000 ffeeeeee
+ffdddddd ffbbbbbb ffaaaaaa ff888888 ff777777 ff555555 ff444444 ff222222 ff111111
+"""
+
+
+def default_palette() -> np.ndarray:
+    """MagicaVoxel's default palette as (256, 4) RGBA bytes, indexed by palette index."""
+    words = np.array([int(w, 16) for w in _DEFAULT_PALETTE_WORDS.split()], np.uint32)
+    return words.astype("<u4").view(np.uint8).reshape(256, 4).copy()
+
+
+class VoxFormatError(ValueError):
+    """The file is not a .vox file or is damaged; the message says where."""
+
+
+class VoxModel(tuple):
+    """One model as (voxels, palette), with where the scene graph puts it.
+
+    `position` is the world cell (x, y, z, y up) of voxels[0, 0, 0]; `name`
+    and `layer` come from the scene graph when there is one.
+    """
+
+    def __new__(cls, voxels: np.ndarray, palette: np.ndarray, position=(0, 0, 0), name: str = "", layer: int = -1):
+        model = super().__new__(cls, (voxels, palette))
+        model.position = tuple(int(v) for v in position)
+        model.name = name
+        model.layer = layer
+        return model
+
+    @property
+    def voxels(self) -> np.ndarray:
+        return self[0]
+
+    @property
+    def palette(self) -> np.ndarray:
+        return self[1]
+
+
+@dataclass
+class _Scene:
+    sizes: list = field(default_factory=list)
+    models: list = field(default_factory=list)  # file-order arrays indexed [x, y, z] of the file (z up)
+    palette: np.ndarray | None = None
+    nodes: dict = field(default_factory=dict)  # node id -> ("T"|"G"|"S", data)
+    hidden_layers: set = field(default_factory=set)
+    materials: dict = field(default_factory=dict)
+
+
+def read_vox(path) -> list[VoxModel]:
+    """Every model of a .vox file, placed by its scene graph when it has one."""
+    data = Path(path).read_bytes()
+    if len(data) < 8 or data[:4] != b"VOX ":
+        raise VoxFormatError(f"{path} is not a MagicaVoxel file (no 'VOX ' header)")
+    scene = _Scene()
+    reader = _Reader(data, 8, len(data), str(path))
+    cid, content, children = reader.chunk()
+    if cid != b"MAIN":
+        raise VoxFormatError(f"{path}: the first chunk is {cid!r}, not MAIN")
+    inner = _Reader(data, children[0], children[1], str(path))
+    while not inner.done():
+        cid, content, _ = inner.chunk()
+        _CHUNK_READERS.get(cid, lambda *_: None)(scene, _Reader(data, *content, str(path)))
+    if len(scene.sizes) != len(scene.models):
+        raise VoxFormatError(f"{path}: {len(scene.sizes)} SIZE chunks but {len(scene.models)} XYZI chunks")
+    palette = scene.palette if scene.palette is not None else default_palette()
+    if not scene.nodes:
+        return [VoxModel(_y_up(m), palette) for m in scene.models]
+    return list(_placed_models(scene, palette))
+
+
+class _Reader:
+    """Little-endian reads within [offset, end) of the file, with errors that say where."""
+
+    def __init__(self, data: bytes, offset: int, end: int, name: str):
+        self.data, self.offset, self.end, self.name = data, offset, end, name
+
+    def done(self) -> bool:
+        return self.offset >= self.end
+
+    def take(self, n: int) -> bytes:
+        if n < 0 or self.offset + n > self.end:
+            raise VoxFormatError(f"{self.name}: truncated at byte {self.offset}")
+        chunk = self.data[self.offset : self.offset + n]
+        self.offset += n
+        return chunk
+
+    def int32(self) -> int:
+        return struct.unpack("<i", self.take(4))[0]
+
+    def string(self) -> str:
+        return self.take(self.int32()).decode("utf-8", "replace")
+
+    def dict(self) -> dict[str, str]:
+        return {self.string(): self.string() for _ in range(self.int32())}
+
+    def chunk(self):
+        cid = self.take(4)
+        n, m = self.int32(), self.int32()
+        content = (self.offset, self.offset + n)
+        self.take(n)
+        children = (self.offset, self.offset + m)
+        self.take(m)
+        return cid, content, children
+
+
+def _read_size(scene: _Scene, r: _Reader) -> None:
+    size = (r.int32(), r.int32(), r.int32())
+    if not all(0 < s <= MAX_SIDE for s in size):
+        raise VoxFormatError(f"{r.name}: model size {size} is outside 1..{MAX_SIDE}")
+    scene.sizes.append(size)
+
+
+def _read_xyzi(scene: _Scene, r: _Reader) -> None:
+    if len(scene.sizes) != len(scene.models) + 1:
+        raise VoxFormatError(f"{r.name}: XYZI without a SIZE before it")
+    count = r.int32()
+    xyzi = np.frombuffer(r.take(4 * count), np.uint8).reshape(count, 4)
+    size = scene.sizes[-1]
+    model = np.zeros(size, np.uint8)
+    inside = (xyzi[:, 0] < size[0]) & (xyzi[:, 1] < size[1]) & (xyzi[:, 2] < size[2])
+    model[xyzi[inside, 0], xyzi[inside, 1], xyzi[inside, 2]] = xyzi[inside, 3]
+    scene.models.append(model)
+
+
+def _read_rgba(scene: _Scene, r: _Reader) -> None:
+    entries = np.frombuffer(r.take(1024), np.uint8).reshape(256, 4)
+    palette = np.zeros((256, 4), np.uint8)
+    palette[1:] = entries[:255]
+    scene.palette = palette
+
+
+def _read_transform(scene: _Scene, r: _Reader) -> None:
+    node, attributes = r.int32(), r.dict()
+    child, _reserved, layer, frames = r.int32(), r.int32(), r.int32(), r.int32()
+    frame = r.dict() if frames > 0 else {}
+    translation = tuple(int(v) for v in frame.get("_t", "0 0 0").split())
+    rotation = _rotation(int(frame.get("_r", "4")))
+    scene.nodes[node] = ("T", (child, layer, translation, rotation, attributes))
+
+
+def _read_group(scene: _Scene, r: _Reader) -> None:
+    node, attributes = r.int32(), r.dict()
+    scene.nodes[node] = ("G", ([r.int32() for _ in range(r.int32())], attributes))
+
+
+def _read_shape(scene: _Scene, r: _Reader) -> None:
+    node, attributes = r.int32(), r.dict()
+    models = []
+    for _ in range(r.int32()):
+        models.append(r.int32())
+        r.dict()
+    scene.nodes[node] = ("S", (models, attributes))
+
+
+def _read_layer(scene: _Scene, r: _Reader) -> None:
+    layer, attributes = r.int32(), r.dict()
+    if attributes.get("_hidden") == "1":
+        scene.hidden_layers.add(layer)
+
+
+def _read_material(scene: _Scene, r: _Reader) -> None:
+    material = r.int32()
+    scene.materials[material] = r.dict()
+
+
+_CHUNK_READERS = {
+    b"SIZE": _read_size,
+    b"XYZI": _read_xyzi,
+    b"RGBA": _read_rgba,
+    b"nTRN": _read_transform,
+    b"nGRP": _read_group,
+    b"nSHP": _read_shape,
+    b"LAYR": _read_layer,
+    b"MATL": _read_material,
+}
+
+
+def _rotation(bits: int) -> np.ndarray:
+    """The ROTATION byte as a 3x3 matrix (rows: index of the non-zero entry and its sign)."""
+    first, second = bits & 3, (bits >> 2) & 3
+    third = 3 - first - second
+    matrix = np.zeros((3, 3), int)
+    for row, (column, sign_bit) in enumerate(((first, 4), (second, 5), (third, 6))):
+        if column > 2:
+            raise VoxFormatError(f"rotation byte {bits} is not a rotation")
+        matrix[row, column] = -1 if bits >> sign_bit & 1 else 1
+    return matrix
+
+
+def _placed_models(scene: _Scene, palette: np.ndarray):
+    """Walk the scene graph from its root transform, adding translations and multiplying rotations."""
+    children = {
+        c
+        for kind, data in scene.nodes.values()
+        for c in (data[0] if kind == "G" else (data[0],) if kind == "T" else ())
+    }
+    roots = [n for n, (kind, _) in scene.nodes.items() if kind == "T" and n not in children] or [0]
+    stack = [(root, np.zeros(3, int), np.eye(3, dtype=int), "", -1) for root in roots]
+    while stack:
+        node, translation, rotation, name, layer = stack.pop()
+        kind, data = scene.nodes.get(node, (None, None))
+        if kind == "T":
+            child, node_layer, t, r, attributes = data
+            if attributes.get("_hidden") == "1" or node_layer in scene.hidden_layers:
+                continue
+            stack.append(
+                (child, translation + rotation @ np.array(t), rotation @ r, attributes.get("_name", name), node_layer)
+            )
+        elif kind == "G":
+            stack.extend((c, translation, rotation, name, layer) for c in reversed(data[0]))
+        elif kind == "S":
+            for model in data[0]:
+                if 0 <= model < len(scene.models):
+                    yield _place(scene.models[model], translation, rotation, palette, name, layer)
+
+
+def _place(model: np.ndarray, translation, rotation, palette, name, layer) -> VoxModel:
+    """Rotate a model about its centre and move it to its translation (file axes), then go y-up."""
+    size = np.array(model.shape)
+    corners = np.array([[x, y, z] for x in (0, size[0] - 1) for y in (0, size[1] - 1) for z in (0, size[2] - 1)])
+    lo = ((corners - size // 2) @ rotation.T).min(axis=0) + translation
+    coords = np.argwhere(model)
+    cells = (coords - size // 2) @ rotation.T + translation
+    extent = np.abs(rotation) @ size
+    placed = np.zeros(tuple(int(e) for e in extent), np.uint8)
+    local = cells - lo
+    placed[local[:, 0], local[:, 1], local[:, 2]] = model[coords[:, 0], coords[:, 1], coords[:, 2]]
+    # file (x, y, z) with z up -> ours (x, z, y) with y up
+    return VoxModel(_y_up(placed), palette, (int(lo[0]), int(lo[2]), int(lo[1])), name, layer)
+
+
+def _y_up(model: np.ndarray) -> np.ndarray:
+    return np.ascontiguousarray(model.transpose(0, 2, 1))
+
+
+def write_vox(path, voxels: np.ndarray, palette: np.ndarray) -> None:
+    """Write one model ([x, y, z] with y up, 0 empty) and its (256, 4) palette as a .vox file."""
+    voxels = np.asarray(voxels)
+    palette = np.asarray(palette)
+    if voxels.ndim != 3 or voxels.dtype != np.uint8:
+        raise ValueError(f"voxels must be a 3-D uint8 array, got {voxels.dtype} {voxels.shape}")
+    if not all(0 < s <= MAX_SIDE for s in voxels.shape):
+        raise ValueError(f"each side must be 1..{MAX_SIDE}, got {voxels.shape}")
+    if palette.shape != (256, 4):
+        raise ValueError(f"palette must be (256, 4) RGBA, got {palette.shape}")
+    file_order = voxels.transpose(0, 2, 1)  # back to z up
+    coords = np.argwhere(file_order)
+    xyzi = np.column_stack([coords, file_order[tuple(coords.T)]]).astype(np.uint8)
+    size = struct.pack("<3i", *file_order.shape)
+    body = (
+        _chunk(b"SIZE", size)
+        + _chunk(b"XYZI", struct.pack("<i", len(xyzi)) + xyzi.tobytes())
+        + _chunk(b"RGBA", np.concatenate([palette[1:], np.zeros((1, 4), np.uint8)]).astype(np.uint8).tobytes())
+    )
+    Path(path).write_bytes(b"VOX " + struct.pack("<i", VERSION) + _chunk(b"MAIN", b"", body))
+
+
+def _chunk(cid: bytes, content: bytes, children: bytes = b"") -> bytes:
+    return cid + struct.pack("<ii", len(content), len(children)) + content + children

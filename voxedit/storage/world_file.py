@@ -1,0 +1,202 @@
+"""The world file: one SQLite database (".voxw") of compressed chunks and metadata.
+
+Layout (format version 1):
+
+- ``meta(key TEXT PRIMARY KEY, value TEXT)``: JSON values for ``format``
+  (this format's version), ``app`` ("voxedit"), ``seed``, ``generator``,
+  ``camera`` and ``render``.
+- ``chunks(cx, cy, cz, blocks BLOB, light BLOB, PRIMARY KEY (cx, cy, cz))``:
+  each layer is one byte per cell, 32³ in [x, y, z] order, compressed with
+  zstandard (level 3); a layer that holds one value throughout is stored as
+  that single byte, uncompressed.
+
+Light is stored with the blocks, so a world opens exactly as it was saved
+without relighting; the sky heights are rebuilt from the blocks on opening.
+
+Saving writes only the chunks changed since the last save (or every stored
+chunk, for a new file) in one transaction. SQLite's rollback journal makes a
+transaction all-or-nothing, so a crash or a kill at any moment leaves the
+last completed save. A save to a new path builds the file beside it and
+renames it into place. Opening reads the file read-only and never changes it.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sqlite3
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import zstandard
+
+from voxedit.blocks import block_count
+from voxedit.world import CHUNK_SIZE, World
+from voxedit.world.chunk import CHUNK_CELLS, CHUNKS_HIGH, SKY_LIGHT
+
+FORMAT_VERSION = 1
+APP = "voxedit"
+SUFFIX = ".voxw"
+Progress = Callable[[int, int], None]
+
+_SCHEMA = """
+CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS chunks (
+    cx INTEGER NOT NULL, cy INTEGER NOT NULL, cz INTEGER NOT NULL,
+    blocks BLOB NOT NULL, light BLOB NOT NULL,
+    PRIMARY KEY (cx, cy, cz)
+);
+"""
+
+
+class WorldFileError(Exception):
+    """A world file cannot be read or written; the message says what is wrong."""
+
+
+def save_world(world: World, path, progress: Progress | None = None) -> None:
+    """Save `world` to `path`: only what changed when `path` is the world's own file.
+
+    Raises WorldFileError (a read-only folder, a full disk, ...) and leaves
+    the file as the last completed save.
+    """
+    path = Path(path)
+    incremental = world.path is not None and Path(world.path) == path and path.exists()
+    keys = sorted(world.unsaved_chunks) if incremental else sorted(world.chunk_keys())
+    target = path if incremental else path.with_name(path.name + ".saving")
+    try:
+        if not incremental:
+            target.unlink(missing_ok=True)
+        _write(world, target, keys, progress)
+        if not incremental:
+            os.replace(target, path)
+    except (sqlite3.Error, OSError) as error:
+        if not incremental:
+            _discard(target)
+        raise WorldFileError(f"could not save {path}: {error}") from error
+    world.mark_saved(path)
+
+
+def _discard(path: Path) -> None:
+    """Remove a half-written file if it can be removed; the error being reported matters more."""
+    try:
+        path.unlink(missing_ok=True)
+    except OSError:
+        pass
+
+
+def _write(world: World, target: Path, keys, progress: Progress | None) -> None:
+    connection = sqlite3.connect(target, isolation_level=None)
+    try:
+        connection.execute("PRAGMA synchronous = FULL")
+        connection.executescript(_SCHEMA)
+        connection.execute("BEGIN IMMEDIATE")
+        compressor = zstandard.ZstdCompressor(level=3)
+        for done, key in enumerate(keys):
+            _write_chunk(connection, compressor, world, key)
+            if progress is not None and done % 64 == 0:
+                progress(done, len(keys))
+        meta = {"format": FORMAT_VERSION, "app": APP, **world.metadata}
+        connection.executemany(
+            "INSERT OR REPLACE INTO meta (key, value) VALUES (?, ?)", [(k, json.dumps(v)) for k, v in meta.items()]
+        )
+        connection.execute("COMMIT")
+    except BaseException:
+        if connection.in_transaction:
+            connection.execute("ROLLBACK")
+        raise
+    finally:
+        connection.close()
+
+
+def _write_chunk(connection, compressor, world: World, key) -> None:
+    chunk = world.chunk(key)
+    if chunk is None or (
+        chunk.blocks.uniform and chunk.blocks.value == 0 and chunk.light.uniform and chunk.light.value == SKY_LIGHT
+    ):
+        connection.execute("DELETE FROM chunks WHERE cx = ? AND cy = ? AND cz = ?", key)
+        return
+    connection.execute(
+        "INSERT OR REPLACE INTO chunks (cx, cy, cz, blocks, light) VALUES (?, ?, ?, ?, ?)",
+        (*key, _pack_layer(compressor, chunk.blocks), _pack_layer(compressor, chunk.light)),
+    )
+
+
+def _pack_layer(compressor, layer) -> bytes:
+    if layer.uniform:
+        return bytes([layer.value])
+    return compressor.compress(np.ascontiguousarray(layer.view()).tobytes())
+
+
+def open_world(path, progress: Progress | None = None) -> World:
+    """Read a world file into a new World; WorldFileError says what is wrong with a bad one."""
+    path = Path(path)
+    if not path.is_file():
+        raise WorldFileError(f"{path} does not exist")
+    try:
+        connection = sqlite3.connect(f"{path.resolve().as_uri()}?mode=ro", uri=True)
+    except sqlite3.Error as error:
+        raise WorldFileError(f"{path} cannot be opened: {error}") from error
+    try:
+        meta = _read_meta(connection, path)
+        world = World()
+        world.metadata.update({k: v for k, v in meta.items() if k not in ("format", "app")})
+        _read_chunks(connection, world, path, progress)
+    except sqlite3.DatabaseError as error:
+        raise WorldFileError(f"{path} is not a readable voxedit world: {error}") from error
+    finally:
+        connection.close()
+    world.rebuild_heights()
+    world.mark_saved(path)
+    return world
+
+
+def _read_meta(connection, path) -> dict:
+    try:
+        rows = connection.execute("SELECT key, value FROM meta").fetchall()
+        meta = {key: json.loads(value) for key, value in rows}
+    except sqlite3.OperationalError as error:
+        raise WorldFileError(f"{path} is not a voxedit world (no metadata: {error})") from error
+    except json.JSONDecodeError as error:
+        raise WorldFileError(f"{path} has damaged metadata: {error}") from error
+    if meta.get("app") != APP or not isinstance(meta.get("format"), int):
+        raise WorldFileError(f"{path} is not a voxedit world")
+    if meta["format"] > FORMAT_VERSION:
+        raise WorldFileError(
+            f"{path} was written by a newer voxedit (format {meta['format']}; this one reads up to {FORMAT_VERSION})"
+        )
+    return meta
+
+
+def _read_chunks(connection, world: World, path, progress: Progress | None) -> None:
+    total = connection.execute("SELECT COUNT(*) FROM chunks").fetchone()[0]
+    decompressor = zstandard.ZstdDecompressor()
+    rows = connection.execute("SELECT cx, cy, cz, blocks, light FROM chunks")
+    for done, (cx, cy, cz, blocks, light) in enumerate(rows):
+        key = (cx, cy, cz)
+        if not (isinstance(cx, int) and isinstance(cz, int) and isinstance(cy, int) and 0 <= cy < CHUNKS_HIGH):
+            raise WorldFileError(f"{path} holds a chunk at an impossible place {key}")
+        block_layer = _unpack_layer(decompressor, blocks, key, path)
+        if (
+            isinstance(block_layer, np.ndarray)
+            and block_layer.max() >= block_count()
+            or (isinstance(block_layer, int) and block_layer >= block_count())
+        ):
+            raise WorldFileError(f"{path}: chunk {key} holds unknown block ids")
+        world.load_chunk(key, block_layer, _unpack_layer(decompressor, light, key, path))
+        if progress is not None and done % 64 == 0:
+            progress(done, total)
+
+
+def _unpack_layer(decompressor, blob, key, path) -> np.ndarray | int:
+    if not isinstance(blob, bytes):
+        raise WorldFileError(f"{path}: chunk {key} is damaged (not a blob)")
+    if len(blob) == 1:
+        return blob[0]
+    try:
+        raw = decompressor.decompress(blob, max_output_size=CHUNK_CELLS)
+    except zstandard.ZstdError as error:
+        raise WorldFileError(f"{path}: chunk {key} is damaged ({error})") from error
+    if len(raw) != CHUNK_CELLS:
+        raise WorldFileError(f"{path}: chunk {key} is damaged ({len(raw)} bytes, expected {CHUNK_CELLS})")
+    return np.frombuffer(raw, np.uint8).reshape((CHUNK_SIZE,) * 3).copy()

@@ -120,6 +120,54 @@ def _memory_rows(world: World) -> list[Row]:
     ]
 
 
+def storage_rows(stored: int, edited: int) -> list[Row]:
+    """Saving one changed chunk among many stored ones; saving and opening many edited chunks."""
+    import tempfile
+    from pathlib import Path
+
+    from voxedit.storage import open_world, save_world
+
+    folder = Path(tempfile.mkdtemp(prefix="voxedit-bench-"))
+    big = _filled_world(stored)
+    save_world(big, folder / "big.voxw")
+    big.set_voxel(5, 5, 5, "glowstone")
+    one_chunk = median_us(lambda: (big.set_voxel(5, 5, 5, "air" if big.get_voxel(5, 5, 5) else "glowstone"),
+                                   save_world(big, folder / "big.voxw")), 5, warmup=1) / 1000
+    rows = [Row(f"save one changed chunk in a world of {stored:,} stored chunks", one_chunk, "ms")]
+    world = _filled_world(edited)
+    path = folder / "edited.voxw"
+    save_ms = median_us(lambda: save_world(world, path, as_copy=True), 3, warmup=1) / 1000
+    open_ms = median_us(lambda: open_world(path), 3, warmup=1) / 1000
+    raw = edited * 2 * CHUNK_SIZE**3
+    rows += [
+        Row(f"save {edited:,} edited chunks (new file)", save_ms, "ms"),
+        Row(f"open {edited:,} edited chunks", open_ms, "ms"),
+        Row(f"  file size, {edited:,} chunks (raw blocks + light {raw / 2**20:.0f} MiB)", path.stat().st_size / 2**20,
+            "MiB"),
+    ]
+    for file in folder.iterdir():
+        file.unlink()
+    folder.rmdir()
+    return rows
+
+
+def _filled_world(chunks: int) -> World:
+    """A world of `chunks` stored chunks of hills, put in place without relighting (the bench's set-up)."""
+    world = World()
+    side = int(np.ceil(np.sqrt(chunks / 2)))
+    count = 0
+    for cx in range(side):
+        for cz in range(side):
+            column = hills_column(cx * CHUNK_SIZE, cz * CHUNK_SIZE)
+            for cy in (0, 1):
+                if count == chunks:
+                    return world
+                world.load_chunk((cx, cy, cz), column[:, cy * 32 : cy * 32 + 32], np.full((32, 32, 32), 0xF0, np.uint8))
+                world.unsaved_chunks.add((cx, cy, cz))
+                count += 1
+    return world
+
+
 def render_rows(radius: int, frames: int) -> list[Row]:
     """Frame time and triangles of a fixed view over `radius` chunk columns, greedy beside culled.
 
@@ -186,6 +234,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--no-render", action="store_true", help="skip the rows that need a GPU adapter")
     args = parser.parse_args(argv)
     rows = core_rows(repeat=5 if args.quick else 200)
+    rows += storage_rows(stored=500 if args.quick else 5000, edited=100 if args.quick else 1000)
     if not args.no_render:
         rows += edit_rows(repeat=5 if args.quick else 30)
         rows += render_rows(radius=2 if args.quick else 8, frames=3 if args.quick else 20)

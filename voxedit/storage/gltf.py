@@ -59,7 +59,7 @@ def _block_geometry(world: World, lo, hi, start):
     size = tuple(e - s for s, e in zip(start, end))
     padded = np.zeros(padded_shape(size), np.uint8)
     # the one-cell border comes from the world where it is still inside the box; beyond it is air
-    read_lo = tuple(max(s - 1, l) for s, l in zip(start, lo))
+    read_lo = tuple(max(s - 1, low) for s, low in zip(start, lo))
     read_hi = tuple(min(e + 1, h) for e, h in zip(end, hi))
     at = tuple(r - s + 1 for r, s in zip(read_lo, start))
     region = world.get_region(read_lo, read_hi)

@@ -54,14 +54,15 @@ class WorldFileError(Exception):
     """A world file cannot be read or written; the message says what is wrong."""
 
 
-def save_world(world: World, path, progress: Progress | None = None) -> None:
+def save_world(world: World, path, progress: Progress | None = None, as_copy: bool = False) -> None:
     """Save `world` to `path`: only what changed when `path` is the world's own file.
 
-    Raises WorldFileError (a read-only folder, a full disk, ...) and leaves
-    the file as the last completed save.
+    With `as_copy` (autosave) it writes a complete file and leaves the world's
+    own file and unsaved state alone. Raises WorldFileError (a read-only
+    folder, a full disk, ...) and leaves the file as the last completed save.
     """
     path = Path(path)
-    incremental = world.path is not None and Path(world.path) == path and path.exists()
+    incremental = not as_copy and world.path is not None and Path(world.path) == path and path.exists()
     keys = sorted(world.unsaved_chunks) if incremental else sorted(world.chunk_keys())
     target = path if incremental else path.with_name(path.name + ".saving")
     try:
@@ -74,7 +75,8 @@ def save_world(world: World, path, progress: Progress | None = None) -> None:
         if not incremental:
             _discard(target)
         raise WorldFileError(f"could not save {path}: {error}") from error
-    world.mark_saved(path)
+    if not as_copy:
+        world.mark_saved(path)
 
 
 def _discard(path: Path) -> None:
@@ -133,6 +135,7 @@ def open_world(path, progress: Progress | None = None) -> World:
     path = Path(path)
     if not path.is_file():
         raise WorldFileError(f"{path} does not exist")
+    _finish_interrupted_save(path)
     try:
         connection = sqlite3.connect(f"{path.resolve().as_uri()}?mode=ro", uri=True)
     except sqlite3.Error as error:
@@ -149,6 +152,21 @@ def open_world(path, progress: Progress | None = None) -> World:
     world.rebuild_heights()
     world.mark_saved(path)
     return world
+
+
+def _finish_interrupted_save(path: Path) -> None:
+    """A save killed mid-transaction leaves a hot journal beside the file; reading it read-only
+    would fail, so let SQLite roll it back first, which restores the last completed save."""
+    if not path.with_name(path.name + "-journal").exists():
+        return
+    try:
+        connection = sqlite3.connect(path)
+        try:
+            connection.execute("SELECT count(*) FROM sqlite_master").fetchone()
+        finally:
+            connection.close()
+    except sqlite3.Error as error:
+        raise WorldFileError(f"{path} has an interrupted save that cannot be rolled back: {error}") from error
 
 
 def _read_meta(connection, path) -> dict:

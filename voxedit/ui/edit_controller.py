@@ -206,5 +206,10 @@ class EditController(QtCore.QObject):
         self.brush.block = block
         self.block_changed.emit(block)
 
+    def push_done(self, group: EditGroup, text: str) -> None:
+        """Record an edit that has already been applied (an import) as one undo step."""
+        if group.changed:
+            self.undo_stack.push(StrokeCommand(self.viewport, group, text))
+
     def abort_stroke(self) -> None:
         self.viewport.tool.abort()

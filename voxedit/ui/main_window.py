@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+from dataclasses import asdict, replace
+
 from PySide6 import QtGui, QtWidgets
 
 from voxedit.camera import Camera
+from voxedit.edit import pick
+from voxedit.ui.document import Document, default_box
 from voxedit.ui.edit_controller import EditController
 from voxedit.ui.panels import editing_docks
 from voxedit.ui.stats_panel import StatsPanel
@@ -22,10 +26,9 @@ VIEW_TOGGLES = (
 
 
 class MainWindow(QtWidgets.QMainWindow):
-    def __init__(self, world: World, title: str = "demo world", camera: Camera | None = None):
+    def __init__(self, world: World, camera: Camera | None = None):
         super().__init__()
         self.world = world
-        self.setWindowTitle(f"{title} — voxedit")
         self.resize(1280, 800)
         self.viewport = Viewport(world, camera, self)
         self.setCentralWidget(self.viewport.canvas)
@@ -40,6 +43,7 @@ class MainWindow(QtWidgets.QMainWindow):
         self.viewport.frame_drawn.connect(self.stats.show_stats)
         self.view_actions: dict[str, QtGui.QAction] = {}
         self.tool_actions: dict[str, QtGui.QAction] = {}
+        self.document = Document(self)
         self._build_menus()
         self.statusBar().showMessage(f"Rendering with {self.viewport.presenter.adapter_name}")
         self.viewport.canvas.setFocus()
@@ -47,7 +51,19 @@ class MainWindow(QtWidgets.QMainWindow):
     # ---------------------------------------------------------------- menus
     def _build_menus(self) -> None:
         file_menu = self.menuBar().addMenu("&File")
-        self._action(file_menu, "screenshot", "Export &Screenshot…", "Ctrl+Shift+S", self._on_screenshot_triggered)
+        doc = self.document
+        self._action(file_menu, "new", "&New", "Ctrl+N", doc.new)
+        self._action(file_menu, "open", "&Open…", "Ctrl+O", doc.open_dialog)
+        recent = file_menu.addMenu("Open &Recent")
+        recent.aboutToShow.connect(lambda: doc.fill_recent_menu(recent))
+        doc.fill_recent_menu(recent)
+        self._action(file_menu, "save", "&Save", "Ctrl+S", doc.save)
+        self._action(file_menu, "save_as", "Save &As…", "Ctrl+Shift+S", doc.save_as)
+        file_menu.addSeparator()
+        self._action(file_menu, "import_vox", "&Import .vox…", "Ctrl+I", doc.import_vox_dialog)
+        self._action(file_menu, "export_vox", "Export .&vox…", "Ctrl+E", doc.export_vox_dialog)
+        self._action(file_menu, "export_mesh", "Export &Mesh (glTF)…", "Ctrl+Shift+E", doc.export_mesh_dialog)
+        self._action(file_menu, "screenshot", "Export Screens&hot…", "F12", self._on_screenshot_triggered)
         file_menu.addSeparator()
         self._action(file_menu, "quit", "&Quit", QtGui.QKeySequence.StandardKey.Quit, self.close)
 
@@ -142,7 +158,64 @@ class MainWindow(QtWidgets.QMainWindow):
         if not self.viewport.canvas.grab().save(path, "PNG"):
             QtWidgets.QMessageBox.warning(self, "Export Screenshot", f"Could not write {path}.")
 
+    # ---------------------------------------------------------------- world
+    def set_world(self, world: World) -> None:
+        """Show another world: fresh undo history, its saved camera if it has one."""
+        self.world = world
+        self.editing.undo_stack.clear()
+        camera = world.metadata.get("camera")
+        if camera:
+            self.viewport.camera = replace(self.viewport.camera, **camera)
+        self.viewport.set_world(world)
+
+    def store_view_in(self, world: World) -> None:
+        """Put the camera and render settings into the world's metadata, to be saved with it."""
+        c = self.viewport.camera
+        world.metadata["camera"] = {"x": c.x, "y": c.y, "z": c.z, "yaw": c.yaw, "pitch": c.pitch}
+        world.metadata["render"] = {k: v for k, v in asdict(self.viewport.settings).items() if k != "preview"}
+
+    def cursor_cell(self) -> tuple[int, int, int]:
+        """The cell in front of the face at the middle of the view, or 8 blocks ahead of the camera."""
+        width, height = self.viewport.canvas.get_logical_size()
+        origin, direction = self.viewport.ray(width / 2, height / 2)
+        hit = pick(self.world, origin, direction)
+        if hit is not None:
+            return hit.outside
+        return tuple(int(v) for v in origin + 8 * direction)
+
+    def ask_box(self, title: str, limit: int):
+        """A box [lo, hi) chosen in a dialog, starting from the chunk under the view; None if cancelled."""
+        lo, hi = default_box(self.cursor_cell())
+        dialog = QtWidgets.QDialog(self)
+        dialog.setWindowTitle(title)
+        form = QtWidgets.QFormLayout(dialog)
+        boxes = []
+        for label, values in (("From (x, y, z)", lo), ("To (x, y, z), exclusive", hi)):
+            row = QtWidgets.QHBoxLayout()
+            for v in values:
+                spin = QtWidgets.QSpinBox()
+                spin.setRange(-1_000_000, 1_000_000)
+                spin.setValue(v)
+                row.addWidget(spin)
+                boxes.append(spin)
+            form.addRow(label, row)
+        form.addRow(QtWidgets.QLabel(f"At most {limit} cells a side."))
+        buttons = QtWidgets.QDialogButtonBox(
+            QtWidgets.QDialogButtonBox.StandardButton.Ok | QtWidgets.QDialogButtonBox.StandardButton.Cancel
+        )
+        buttons.accepted.connect(dialog.accept)
+        buttons.rejected.connect(dialog.reject)
+        form.addRow(buttons)
+        if dialog.exec() != QtWidgets.QDialog.DialogCode.Accepted:
+            return None
+        values = [b.value() for b in boxes]
+        return tuple(values[:3]), tuple(values[3:])
+
     def closeEvent(self, event) -> None:  # noqa: N802 - Qt override
+        if not self.document.maybe_save():
+            event.ignore()
+            return
+        self.document.discard_recovery()
         self.viewport.shutdown()
         super().closeEvent(event)
 

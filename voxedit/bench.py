@@ -131,8 +131,17 @@ def storage_rows(stored: int, edited: int) -> list[Row]:
     big = _filled_world(stored)
     save_world(big, folder / "big.voxw")
     big.set_voxel(5, 5, 5, "glowstone")
-    one_chunk = median_us(lambda: (big.set_voxel(5, 5, 5, "air" if big.get_voxel(5, 5, 5) else "glowstone"),
-                                   save_world(big, folder / "big.voxw")), 5, warmup=1) / 1000
+    one_chunk = (
+        median_us(
+            lambda: (
+                big.set_voxel(5, 5, 5, "air" if big.get_voxel(5, 5, 5) else "glowstone"),
+                save_world(big, folder / "big.voxw"),
+            ),
+            5,
+            warmup=1,
+        )
+        / 1000
+    )
     rows = [Row(f"save one changed chunk in a world of {stored:,} stored chunks", one_chunk, "ms")]
     world = _filled_world(edited)
     path = folder / "edited.voxw"
@@ -142,8 +151,11 @@ def storage_rows(stored: int, edited: int) -> list[Row]:
     rows += [
         Row(f"save {edited:,} edited chunks (new file)", save_ms, "ms"),
         Row(f"open {edited:,} edited chunks", open_ms, "ms"),
-        Row(f"  file size, {edited:,} chunks (raw blocks + light {raw / 2**20:.0f} MiB)", path.stat().st_size / 2**20,
-            "MiB"),
+        Row(
+            f"  file size, {edited:,} chunks (raw blocks + light {raw / 2**20:.0f} MiB)",
+            path.stat().st_size / 2**20,
+            "MiB",
+        ),
     ]
     for file in folder.iterdir():
         file.unlink()

@@ -137,3 +137,29 @@ def test_real_scene_places_many_models_on_visible_layers():
     positions = {m.position for m in models}
     assert len(positions) > 50  # placed apart by their transforms, not stacked at the origin
     assert all(m.palette.shape == (256, 4) for m in models)
+
+
+def test_pack_and_matt_chunks_of_the_old_format_are_read_past(tmp_path):
+    matt = struct.pack("<iifi", 1, 1, 0.5, 0)  # material 1: metal, weight 0.5, no properties
+    data = vox_file(
+        chunk(b"PACK", struct.pack("<i", 2)),
+        model((1, 1, 1), [(0, 0, 0, 3)]),
+        model((2, 1, 1), [(1, 0, 0, 4)]),
+        chunk(b"MATT", matt),
+    )
+    (tmp_path / "old.vox").write_bytes(data)
+    models = read_vox(tmp_path / "old.vox")
+    assert [m.voxels.shape for m in models] == [(1, 1, 1), (2, 1, 1)]
+    assert models[1].voxels[1, 0, 0] == 4
+
+
+def test_exported_box_round_trips_through_vox(tmp_path):
+    from voxedit.storage.models import box_to_model, merge_models
+    from voxedit.world import World
+
+    world = World()
+    world.set_region((2, 40, 2), np.random.default_rng(5).integers(0, 8, (6, 5, 4)).astype(np.uint8))
+    write_vox(tmp_path / "box.vox", *box_to_model(world, (2, 40, 2), (8, 45, 6)))
+    models = read_vox(tmp_path / "box.vox")
+    _, blocks = merge_models(models)
+    np.testing.assert_array_equal(blocks, world.get_region((2, 40, 2), (8, 45, 6)))  # colours map back to blocks

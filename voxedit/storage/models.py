@@ -10,11 +10,19 @@ from voxedit.world import World
 
 
 def nearest_blocks(palette: np.ndarray) -> np.ndarray:
-    """For each palette index, the solid block whose colour is nearest (index 0 stays air)."""
-    candidates = np.array([b.id for b in all_blocks() if b.opaque and not b.emission])
-    colours = COLORS[candidates].astype(np.int32)
+    """For each palette index, the block of exactly that colour, else the nearest plain solid one.
+
+    Exact matches may be any block (so our own exports come back as they
+    were); a near colour never turns into water, glass or a light source.
+    """
+    blocks = [b for b in all_blocks() if b.id != 0]
+    solid = np.array([b.opaque and not b.emission for b in blocks])
+    ids = np.array([b.id for b in blocks])
+    colours = COLORS[ids].astype(np.int32)
     distance = ((palette[:, None, :3].astype(np.int32) - colours[None, :, :]) ** 2).sum(axis=2)
-    table = candidates[np.argmin(distance, axis=1)].astype(np.uint8)
+    exact = distance == 0
+    nearest_solid = np.where(solid[None, :], distance, np.iinfo(np.int32).max).argmin(axis=1)
+    table = np.where(exact.any(axis=1), ids[exact.argmax(axis=1)], ids[nearest_solid]).astype(np.uint8)
     table[0] = 0
     return table
 

@@ -52,3 +52,30 @@ def test_bench_quick_prints_targets_beside_figures():
     assert any("save one changed chunk in a world of" in line for line in lines)
     assert any(line.strip().startswith("file size") and "MiB" in line for line in lines)
     assert any("triangles drawn, culled meshes" in line for line in lines)
+
+
+def test_editor_without_a_display_says_so_in_one_line():
+    import os
+
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM")}
+    out = subprocess.run([sys.executable, "-m", "voxedit"], capture_output=True, text=True, env=env, timeout=120)
+    assert out.returncode == 1
+    assert "no display" in out.stderr and "Traceback" not in out.stderr
+
+
+def test_render_a_saved_world(tmp_path):
+    import numpy as np
+
+    from voxedit.storage import save_world
+    from voxedit.world import World
+
+    world = World()
+    world.set_region((0, 40, 0), np.full((16, 4, 16), 1, np.uint8))
+    world.metadata["camera"] = {"x": 8.0, "y": 70.0, "z": 30.0, "yaw": 0.0, "pitch": -45.0}
+    save_world(world, tmp_path / "w.voxw")
+    out = run("render", str(tmp_path / "w.voxw"), "--out", str(tmp_path / "s.png"), "--size", "64x48", "--stats")
+    assert out.returncode == 0, out.stderr
+    expected = 2 * sum(len(world.mesh_chunk(*key)) for key in world.chunk_keys() if 0 <= key[1] < 8)
+    assert json.loads(out.stdout)["triangles"] == expected > 0
+    bad = run("render", str(tmp_path / "missing.voxw"), "--out", str(tmp_path / "s.png"))
+    assert bad.returncode == 1 and "does not exist" in bad.stderr

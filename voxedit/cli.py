@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 
 from voxedit import __version__
@@ -43,6 +44,12 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--quick", action="store_true", help="few repetitions, for a smoke test")
     bench.add_argument("--json", action="store_true", help="print rows as JSON")
     bench.add_argument("--no-render", action="store_true", help="skip the rows that need a GPU adapter")
+    parser.epilog = (
+        "subcommands and their options:\n"
+        + "".join("  " + p.format_usage().replace("usage: ", "") for p in (open_, render, bench))
+        + "`voxedit SUBCOMMAND --help` explains each option; `voxedit PATH` opens a world file."
+    )
+    parser.formatter_class = argparse.RawDescriptionHelpFormatter
     return parser
 
 
@@ -78,9 +85,26 @@ def main(argv: list[str] | None = None) -> int:
         return bench.main(flags)
     if args.command == "render":
         return _render(args)
+    problem = display_problem()
+    if problem:
+        print(f"voxedit: {problem}", file=sys.stderr)
+        return 1
     from voxedit.ui.app import run_editor
 
     return run_editor(args.path)
+
+
+def display_problem() -> str | None:
+    """Why the window cannot open here, in one sentence; None when it can (or cannot be told)."""
+    if not sys.platform.startswith("linux"):
+        return None
+    if os.environ.get("QT_QPA_PLATFORM") or os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"):
+        return None
+    return (
+        "there is no display to open the window on (DISPLAY and WAYLAND_DISPLAY are unset). "
+        "Start one (for example `Xvfb :1` and DISPLAY=:1), set QT_QPA_PLATFORM=offscreen, "
+        "or use `voxedit render --out shot.png` for a picture without a window."
+    )
 
 
 def _render(args) -> int:
@@ -88,13 +112,21 @@ def _render(args) -> int:
 
     from voxedit.camera import Camera
     from voxedit.demo import START_CAMERA, demo_world
+    from voxedit.render.gpu import NoAdapterError
     from voxedit.render.offscreen import OffscreenRenderer
     from voxedit.render.renderer import RenderSettings
 
     if args.world is not None:
-        print(f"voxedit render: reading world files comes with saving; {args.world!r} was not read", file=sys.stderr)
-        return 2
-    camera = Camera(**vars(START_CAMERA))
+        from voxedit.storage import WorldFileError, open_world
+
+        try:
+            world = open_world(args.world)
+        except WorldFileError as error:
+            print(f"voxedit render: {error}", file=sys.stderr)
+            return 1
+    else:
+        world = demo_world(args.radius, args.seed)
+    camera = Camera(**{**vars(START_CAMERA), **world.metadata.get("camera", {})})
     if args.camera:
         camera.x, camera.y, camera.z, camera.yaw, camera.pitch = args.camera
     settings = RenderSettings(
@@ -104,7 +136,12 @@ def _render(args) -> int:
         chunk_borders=args.chunk_borders,
         frustum_culling=not args.no_culling,
     )
-    image, stats = OffscreenRenderer(demo_world(args.radius, args.seed)).render(camera, args.size, settings)
+    try:
+        offscreen = OffscreenRenderer(world)
+    except NoAdapterError as error:
+        print(f"voxedit render: {error}", file=sys.stderr)
+        return 1
+    image, stats = offscreen.render(camera, args.size, settings)
     Image.fromarray(image[:, :, :3]).save(args.out)
     if args.stats:
         print(json.dumps(stats.as_dict()))

@@ -25,6 +25,11 @@ def get_device() -> tuple[wgpu.GPUAdapter, wgpu.GPUDevice]:
     return adapter, adapter.request_device_sync()
 
 
+def library_versions() -> dict[str, str]:
+    """Versions of the GPU libraries, for the About box."""
+    return {"wgpu-py": wgpu.__version__}
+
+
 def adapter_summary(adapter: wgpu.GPUAdapter) -> str:
     """One line naming the adapter, e.g. 'llvmpipe (LLVM 15.0.6, 256 bits) — CPU, OpenGL'."""
     info = adapter.info

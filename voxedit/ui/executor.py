@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import traceback
+import logging
 
 from PySide6 import QtCore
 
@@ -29,8 +29,8 @@ class _Job(QtCore.QRunnable):
     def run(self) -> None:
         try:
             result = self._job()
-        except Exception:  # a worker must never take the pool down; the trace says what broke
-            traceback.print_exc()
+        except Exception:  # a worker must never take the pool down: log it (the window shows it)
+            logging.getLogger("voxedit.jobs").exception("a background job failed")
             return
         self._relay.finished.emit(self._done, result)
 

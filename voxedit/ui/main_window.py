@@ -10,7 +10,10 @@ from voxedit.camera import Camera
 from voxedit.edit import pick
 from voxedit.ui.document import Document, default_box
 from voxedit.ui.edit_controller import EditController
+from voxedit.ui.errors import ErrorReporter
+from voxedit.ui.help import show_about, show_shortcuts
 from voxedit.ui.panels import editing_docks
+from voxedit.ui.preferences import Preferences, PreferencesDialog, apply_preferences, current_preferences
 from voxedit.ui.stats_panel import StatsPanel
 from voxedit.ui.viewport import Viewport
 from voxedit.world import World
@@ -44,7 +47,9 @@ class MainWindow(QtWidgets.QMainWindow):
         self.view_actions: dict[str, QtGui.QAction] = {}
         self.tool_actions: dict[str, QtGui.QAction] = {}
         self.document = Document(self)
+        self.errors = ErrorReporter(self)
         self._build_menus()
+        self._restore_preferences()
         self.statusBar().showMessage(f"Rendering with {self.viewport.presenter.adapter_name}")
         self.viewport.canvas.setFocus()
 
@@ -92,6 +97,9 @@ class MainWindow(QtWidgets.QMainWindow):
         view_menu.addSeparator()
         for dock in (self.stats, *self.docks.values()):
             view_menu.addAction(dock.toggleViewAction())
+        help_menu = self.menuBar().addMenu("&Help")
+        self._action(help_menu, "shortcuts", "&Keyboard Shortcuts", "F1", lambda: show_shortcuts(self))
+        self._action(help_menu, "about", "&About voxedit", "", self._on_about_triggered)
 
     def _build_edit_menu(self) -> None:
         menu = self.menuBar().addMenu("&Edit")
@@ -105,6 +113,8 @@ class MainWindow(QtWidgets.QMainWindow):
         menu.addActions([undo, redo])
         menu.addSeparator()
         self._action(menu, "abort", "&Cancel Stroke", "Esc", self.editing.abort_stroke)
+        menu.addSeparator()
+        self._action(menu, "preferences", "&Preferences…", "Ctrl+,", self._on_preferences_triggered)
 
     def _build_tools_menu(self) -> None:
         menu = self.menuBar().addMenu("&Tools")
@@ -157,6 +167,32 @@ class MainWindow(QtWidgets.QMainWindow):
         """Write what the viewport shows to a PNG; a dialog says so when it cannot."""
         if not self.viewport.canvas.grab().save(path, "PNG"):
             QtWidgets.QMessageBox.warning(self, "Export Screenshot", f"Could not write {path}.")
+
+    # ---------------------------------------------------------- preferences
+    def _restore_preferences(self) -> None:
+        settings = self.document.settings
+        geometry, state = settings.value("window/geometry"), settings.value("window/state")
+        if state is not None:
+            self.restoreState(state)
+        if geometry is not None:  # after the docks, which would otherwise resize the window again
+            self.restoreGeometry(geometry)
+        apply_preferences(self, Preferences.load(settings))
+
+    def save_preferences(self) -> None:
+        settings = self.document.settings
+        settings.setValue("window/geometry", self.saveGeometry())
+        settings.setValue("window/state", self.saveState())
+        current_preferences(self).save(settings)
+        settings.sync()
+
+    def _on_about_triggered(self) -> None:
+        show_about(self, self.viewport.presenter.adapter_name)
+
+    def _on_preferences_triggered(self) -> None:
+        dialog = PreferencesDialog(current_preferences(self), self)
+        if dialog.exec() == QtWidgets.QDialog.DialogCode.Accepted:
+            apply_preferences(self, dialog.values())
+            self.save_preferences()
 
     # ---------------------------------------------------------------- world
     def set_world(self, world: World) -> None:
@@ -216,6 +252,8 @@ class MainWindow(QtWidgets.QMainWindow):
             event.ignore()
             return
         self.document.discard_recovery()
+        self.save_preferences()
+        self.errors.uninstall()
         self.viewport.shutdown()
         super().closeEvent(event)
 

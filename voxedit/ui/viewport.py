@@ -62,6 +62,8 @@ class Viewport(QtCore.QObject):
         self.settings = RenderSettings()
         self.cull_camera: Camera | None = None  # set while culling is frozen
         self.speed = 20.0  # blocks per second
+        self.look_sensitivity = LOOK_DEGREES_PER_PIXEL
+        self.invert_y = False
         self.frames_drawn = 0
         self._held: set[str] = set()
         self._drag_from: tuple[float, float] | None = None
@@ -148,7 +150,8 @@ class Viewport(QtCore.QObject):
         if self._drag_from is not None and any(b in LOOK_BUTTONS for b in buttons):
             dx, dy = event["x"] - self._drag_from[0], event["y"] - self._drag_from[1]
             self._drag_from = (event["x"], event["y"])
-            self.camera = self.camera.turned(dx * LOOK_DEGREES_PER_PIXEL, -dy * LOOK_DEGREES_PER_PIXEL)
+            pitch = dy if self.invert_y else -dy
+            self.camera = self.camera.turned(dx * self.look_sensitivity, pitch * self.look_sensitivity)
             self.request_draw()
         elif self.tool is not None:
             (self.tool.drag if LEFT in buttons else self.tool.hover)(event["x"], event["y"])

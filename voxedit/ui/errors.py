@@ -1,0 +1,84 @@
+"""Errors a person can act on: unexpected exceptions are logged to a file in the app-data folder
+and shown once in a dialog, and the editor keeps running."""
+
+from __future__ import annotations
+
+import logging
+import sys
+from pathlib import Path
+
+from PySide6 import QtCore, QtWidgets
+
+log = logging.getLogger("voxedit")
+
+
+def log_path() -> Path:
+    folder = Path(QtCore.QStandardPaths.writableLocation(QtCore.QStandardPaths.StandardLocation.AppDataLocation))
+    folder.mkdir(parents=True, exist_ok=True)
+    return folder / "voxedit.log"
+
+
+def start_logging() -> Path:
+    """Send voxedit's log (warnings and errors) to the log file; returns its path."""
+    path = log_path()
+    if not any(isinstance(h, logging.FileHandler) and Path(h.baseFilename) == path for h in log.handlers):
+        handler = logging.FileHandler(path, encoding="utf-8")
+        handler.setFormatter(logging.Formatter("%(asctime)s %(levelname)s %(name)s: %(message)s"))
+        log.addHandler(handler)
+        log.setLevel(logging.INFO)
+    return path
+
+
+class _DialogHandler(logging.Handler):
+    """Forwards error records (from any thread) to the reporter's signal, which Qt queues to the main thread."""
+
+    def __init__(self, reporter: ErrorReporter):
+        super().__init__(logging.ERROR)
+        self._reporter = reporter
+
+    def emit(self, record: logging.LogRecord) -> None:
+        if record.exc_info and record.exc_info[1] is not None:
+            kind, value = record.exc_info[0], record.exc_info[1]
+            self._reporter.reported.emit(f"{kind.__name__}: {value}")
+        else:
+            self._reporter.reported.emit(record.getMessage())
+
+
+class ErrorReporter(QtCore.QObject):
+    """Replaces sys.excepthook while the window lives. Each kind of error is shown once; all are logged.
+
+    Exceptions in Qt slots reach sys.excepthook (PySide6 hands them there);
+    workers log theirs to the "voxedit" logger. Both go through logging: the
+    file gets the trace, the dialog handler the one-line summary.
+    """
+
+    reported = QtCore.Signal(str)
+
+    def __init__(self, window: QtWidgets.QWidget):
+        super().__init__(window)
+        self._window = window
+        self._shown: set[str] = set()
+        self._previous = sys.excepthook
+        self.log_file = start_logging()
+        self.reported.connect(self._show, QtCore.Qt.ConnectionType.QueuedConnection)
+        self._handler = _DialogHandler(self)
+        log.addHandler(self._handler)
+        sys.excepthook = self.excepthook
+
+    def uninstall(self) -> None:
+        log.removeHandler(self._handler)
+        if sys.excepthook == self.excepthook:
+            sys.excepthook = self._previous
+
+    def excepthook(self, kind, value, tb) -> None:
+        log.error("unexpected error", exc_info=(kind, value, tb))
+
+    def _show(self, summary: str) -> None:
+        if summary in self._shown:
+            return
+        self._shown.add(summary)
+        QtWidgets.QMessageBox.critical(
+            self._window,
+            "Something went wrong",
+            f"{summary}\n\nThe editor keeps running and your world is untouched. Details are in {self.log_file}.",
+        )

@@ -38,10 +38,13 @@ class _DialogHandler(logging.Handler):
 
     def emit(self, record: logging.LogRecord) -> None:
         if record.exc_info and record.exc_info[1] is not None:
-            kind, value = record.exc_info[0], record.exc_info[1]
-            self._reporter.reported.emit(f"{kind.__name__}: {value}")
+            summary = f"{record.exc_info[0].__name__}: {record.exc_info[1]}"
         else:
-            self._reporter.reported.emit(record.getMessage())
+            summary = record.getMessage()
+        try:
+            self._reporter.reported.emit(summary)
+        except RuntimeError:  # the window is gone: nobody left to show it to
+            log.removeHandler(self)
 
 
 class ErrorReporter(QtCore.QObject):

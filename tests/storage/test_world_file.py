@@ -223,3 +223,11 @@ def test_read_only_folder_and_full_disk_raise_and_keep_the_last_save(tmp_path):
         sqlite3.connect = original_connect
     assert path.read_bytes() == saved
     assert world.modified  # nothing was marked saved
+
+
+def test_demo_world_saves_its_seed_and_generator(tmp_path):
+    from voxedit.demo import demo_world
+
+    save_world(demo_world(radius=1, seed=3), tmp_path / "d.voxw")
+    meta = open_world(tmp_path / "d.voxw").metadata
+    assert meta["seed"] == 3 and meta["generator"]["name"] == "demo hills"

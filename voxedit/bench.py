@@ -77,9 +77,28 @@ def core_rows(repeat: int) -> list[Row]:
         rows.append(Row(f"terrain quads, {method}", n, "quads"))
     rows.append(Row("  greedy saves vs culled", 100 * (1 - counts["greedy"] / counts["culled"]), "%"))
     rows.append(Row("  greedy saves vs naive", 100 * (1 - counts["greedy"] / counts["naive"]), "%"))
+    rows += _generated_rows(repeat)
     rows += _light_rows(world, repeat)
     rows += _memory_rows(world)
     return rows
+
+
+def _generated_rows(repeat: int) -> list[Row]:
+    """The terrain generator's cost, and meshing one of its land chunks (trees included), for comparison."""
+    from voxedit.terrain import TerrainGenerator
+
+    generator = TerrainGenerator(seed=1)
+    column = generator.column(-4, -4)  # land at 70..82 with trees
+    chunk = np.ascontiguousarray(column[:, 64:96, :])
+    return [
+        Row(
+            "terrain generator: one chunk column (blocks only)",
+            median_us(lambda: generator.column(-4, -4), max(5, repeat // 10)) / 1000,
+            "ms",
+        ),
+        Row("mesh_voxels greedy+AO, generated land chunk", median_us(lambda: mesh_voxels(chunk), repeat), "us"),
+        Row("  quads, generated land chunk", len(mesh_voxels(chunk)), "quads"),
+    ]
 
 
 def _light_rows(world: World, repeat: int) -> list[Row]:

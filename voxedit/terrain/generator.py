@@ -1,0 +1,157 @@
+"""The procedural terrain: a pure function from (seed, chunk column) to blocks.
+
+Layers, from broad to fine: a continental layer (features of ~600 cells)
+sets land and sea; a mountain layer (ridged noise, ~160 cells) raises peaks
+and valleys where the continent is high; a detail layer (~24 cells) adds
+bumps. Below the surface: dirt under grass, stone deeper; sand beaches where
+land meets the sea; stone, then snow, on high peaks; water fills every cell
+between the sea floor and the sea level (cells under land stay dry, caves
+included). Caves are tunnels where two 3-D noise fields are both near zero,
+never within 5 cells of the world's bottom and never under the sea. Trees
+stand on a jittered grid of 8-cell cells, one candidate per cell, so no two
+are closer than 5 cells; a column draws every tree whose crown reaches into
+it, so a tree is whole whichever column is generated first.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from voxedit.blocks import block_id
+from voxedit.kernels.noise import fractal2_grid, noise3_grid, permutation
+from voxedit.world import CHUNK_SIZE, WORLD_HEIGHT
+
+TREE_GRID = 8
+TREE_JITTER = 4  # trees sit at offsets 0..3 inside their grid cell: at least 5 cells apart
+CROWN = 2  # leaf radius
+_B = {name: block_id(name) for name in ("stone", "dirt", "grass", "sand", "snow", "water", "wood", "leaves")}
+
+
+@dataclass(frozen=True)
+class TerrainGenerator:
+    """Deterministic for its settings: the same seed gives the same blocks in any order of access."""
+
+    seed: int = 0
+    sea_level: int = 48
+    tree_density: float = 0.5  # 0 (none) .. 1 (one per grid cell)
+    cave_amount: float = 0.5  # 0 (none) .. 1
+
+    def __post_init__(self):
+        if not 8 <= self.sea_level <= WORLD_HEIGHT - 64:
+            raise ValueError(f"sea level must be 8..{WORLD_HEIGHT - 64}, got {self.sea_level}")
+        if not (0 <= self.tree_density <= 1 and 0 <= self.cave_amount <= 1):
+            raise ValueError("tree density and cave amount must be 0..1")
+
+    @property
+    def settings(self) -> dict:
+        return {
+            "name": "terrain",
+            "seed": self.seed,
+            "sea_level": self.sea_level,
+            "tree_density": self.tree_density,
+            "cave_amount": self.cave_amount,
+        }
+
+    def _perm(self, layer: int) -> np.ndarray:
+        return permutation(self.seed * 7919 + layer)
+
+    # ------------------------------------------------------------ surface
+    def heights(self, x0: int, z0: int, nx: int, nz: int) -> np.ndarray:
+        """Surface height (first air cell above land, or the sea floor) per column of the grid."""
+        continent = fractal2_grid(self._perm(1), x0, z0, nx, nz, 600.0, 4)
+        ridges = 1.0 - np.abs(fractal2_grid(self._perm(2), x0, z0, nx, nz, 160.0, 4))
+        detail = fractal2_grid(self._perm(3), x0, z0, nx, nz, 24.0, 3)
+        land = np.clip(continent * 2.5 + 0.15, -1.0, 1.0)
+        mountains = np.clip(land, 0.0, 1.0) ** 1.5 * ridges**3
+        height = self.sea_level + 18 * land + 90 * mountains + 3 * detail
+        return np.clip(np.round(height), 6, WORLD_HEIGHT - 20).astype(np.int64)
+
+    # ------------------------------------------------------------- column
+    def column(self, cx: int, cz: int) -> np.ndarray:
+        """The blocks of chunk column (cx, cz): a (32, 256, 32) uint8 array indexed [x, y, z]."""
+        x0, z0 = cx * CHUNK_SIZE, cz * CHUNK_SIZE
+        margin = TREE_GRID + CROWN
+        around = self.heights(x0 - margin, z0 - margin, CHUNK_SIZE + 2 * margin, CHUNK_SIZE + 2 * margin)
+        height = around[margin:-margin, margin:-margin]
+        blocks = self._strata(height)
+        self._carve_caves(blocks, height, x0, z0)
+        self._plant_trees(blocks, around, x0, z0, margin)
+        return blocks
+
+    def _strata(self, height: np.ndarray) -> np.ndarray:
+        y = np.arange(WORLD_HEIGHT)[None, :, None]
+        h = height[:, None, :]
+        sea = self.sea_level
+        blocks = np.zeros((CHUNK_SIZE, WORLD_HEIGHT, CHUNK_SIZE), np.uint8)
+        blocks[y < h] = _B["stone"]
+        beach = (h >= sea - 3) & (h <= sea + 1)
+        soil = (y >= h - 4) & (y < h)
+        blocks[soil & ~beach & (h < sea + 45)] = _B["dirt"]
+        blocks[soil & beach] = _B["sand"]
+        top = y == h - 1
+        blocks[top & ~beach & (h > sea + 1) & (h < sea + 45)] = _B["grass"]
+        blocks[top & (h >= sea + 60)] = _B["snow"]
+        blocks[top & (h < sea - 3)] = _B["sand"]  # the sea floor
+        blocks[(y >= h) & (y < sea)] = _B["water"]
+        return blocks
+
+    def _carve_caves(self, blocks: np.ndarray, height: np.ndarray, x0: int, z0: int) -> None:
+        if self.cave_amount == 0:
+            return
+        top = int(height.max())
+        first, second = (
+            noise3_grid(self._perm(layer), x0, 0, z0, CHUNK_SIZE, top, CHUNK_SIZE, scale)
+            for layer, scale in ((4, 28.0), (5, 22.0))
+        )
+        width = 0.035 + 0.09 * self.cave_amount
+        tunnel = (np.abs(first) < width) & (np.abs(second) < width)
+        y = np.arange(top)[None, :, None]
+        h = height[:, None, :]
+        # not near the bottom, not through the surface, never under (or beside) the sea
+        allowed = (y >= 5) & (y < h - 6) & (h > self.sea_level + 2)
+        cave = tunnel & allowed
+        view = blocks[:, :top, :]
+        view[cave & (view != 0)] = 0
+
+    # -------------------------------------------------------------- trees
+    def tree_sites(self, x0: int, z0: int, x1: int, z1: int) -> list[tuple[int, int, int]]:
+        """(x, z, trunk height) of every tree candidate whose trunk stands in [x0, x1) x [z0, z1)."""
+        sites = []
+        for gx in range(x0 // TREE_GRID, (x1 - 1) // TREE_GRID + 1):
+            for gz in range(z0 // TREE_GRID, (z1 - 1) // TREE_GRID + 1):
+                rng = np.random.default_rng([self.seed & 0xFFFFFFFF, gx & 0xFFFFFFFF, gz & 0xFFFFFFFF, 6])
+                keep, ox, oz, trunk = (
+                    rng.random(),
+                    rng.integers(TREE_JITTER),
+                    rng.integers(TREE_JITTER),
+                    rng.integers(4, 7),
+                )
+                x, z = gx * TREE_GRID + int(ox), gz * TREE_GRID + int(oz)
+                if keep < self.tree_density and x0 <= x < x1 and z0 <= z < z1:
+                    sites.append((x, z, int(trunk)))
+        return sites
+
+    def _plant_trees(self, blocks, around, x0, z0, margin) -> None:
+        span = CHUNK_SIZE + 2 * CROWN
+        for x, z, trunk in self.tree_sites(x0 - CROWN, z0 - CROWN, x0 - CROWN + span, z0 - CROWN + span):
+            ground = int(around[x - x0 + margin, z - z0 + margin])
+            if not self.sea_level + 1 < ground < self.sea_level + 45:
+                continue  # trees grow on grass only
+            self._draw_tree(blocks, x - x0, ground, z - z0, trunk)
+
+    def _draw_tree(self, blocks, lx, ground, lz, trunk) -> None:
+        """Draw the part of one tree that falls inside this column's array."""
+        top = ground + trunk
+        for dy in range(-CROWN, 2):
+            radius = CROWN if dy < 1 else 1
+            for dx in range(-radius, radius + 1):
+                for dz in range(-radius, radius + 1):
+                    x, y, z = lx + dx, top + dy, lz + dz
+                    if 0 <= x < CHUNK_SIZE and 0 <= z < CHUNK_SIZE and y < WORLD_HEIGHT and blocks[x, y, z] == 0:
+                        if abs(dx) + abs(dz) < 2 * radius or dy < 0:
+                            blocks[x, y, z] = _B["leaves"]
+        if 0 <= lx < CHUNK_SIZE and 0 <= lz < CHUNK_SIZE:
+            blocks[lx, ground:top, lz] = _B["wood"]
+            blocks[lx, ground - 1, lz] = _B["dirt"]

@@ -63,7 +63,10 @@ def save_world(world: World, path, progress: Progress | None = None, as_copy: bo
     """
     path = Path(path)
     incremental = not as_copy and world.path is not None and Path(world.path) == path and path.exists()
-    keys = sorted(world.unsaved_chunks) if incremental else sorted(world.chunk_keys())
+    if incremental:
+        keys = sorted(world.unsaved_chunks)
+    else:  # a generated world keeps only what a person changed; the rest comes back from the seed
+        keys = sorted(world.edited_chunks if world.generator is not None else world.chunk_keys())
     target = path if incremental else path.with_name(path.name + ".saving")
     try:
         if not incremental:
@@ -99,6 +102,8 @@ def _write(world: World, target: Path, keys, progress: Progress | None) -> None:
             if progress is not None and done % 64 == 0:
                 progress(done, len(keys))
         meta = {"format": FORMAT_VERSION, "app": APP, **world.metadata}
+        if world.generator is not None:
+            meta.update(seed=world.generator.seed, generator=world.generator.settings)
         connection.executemany(
             "INSERT OR REPLACE INTO meta (key, value) VALUES (?, ?)", [(k, json.dumps(v)) for k, v in meta.items()]
         )
@@ -142,7 +147,7 @@ def open_world(path, progress: Progress | None = None) -> World:
         raise WorldFileError(f"{path} cannot be opened: {error}") from error
     try:
         meta = _read_meta(connection, path)
-        world = World()
+        world = World(generator=_generator_from(meta.get("generator")))
         world.metadata.update({k: v for k, v in meta.items() if k not in ("format", "app")})
         _read_chunks(connection, world, path, progress)
     except sqlite3.DatabaseError as error:
@@ -152,6 +157,18 @@ def open_world(path, progress: Progress | None = None) -> World:
     world.rebuild_heights()
     world.mark_saved(path)
     return world
+
+
+def _generator_from(settings):
+    """The terrain generator a world file names, or None for a world without one."""
+    if not isinstance(settings, dict) or settings.get("name") != "terrain":
+        return None
+    from voxedit.terrain import TerrainGenerator
+
+    try:
+        return TerrainGenerator(**{k: v for k, v in settings.items() if k != "name"})
+    except (TypeError, ValueError) as error:
+        raise WorldFileError(f"the world's generator settings are damaged: {error}") from error
 
 
 def _finish_interrupted_save(path: Path) -> None:
@@ -201,7 +218,13 @@ def _read_chunks(connection, world: World, path, progress: Progress | None) -> N
             or (isinstance(block_layer, int) and block_layer >= block_count())
         ):
             raise WorldFileError(f"{path}: chunk {key} holds unknown block ids")
-        world.load_chunk(key, block_layer, _unpack_layer(decompressor, light, key, path))
+        light_layer = _unpack_layer(decompressor, light, key, path)
+        if world.generator is not None:  # laid over its generated column; light follows from the blocks
+            world.set_override(
+                key, np.full((CHUNK_SIZE,) * 3, block_layer, np.uint8) if isinstance(block_layer, int) else block_layer
+            )
+        else:
+            world.load_chunk(key, block_layer, light_layer)
         if progress is not None and done % 64 == 0:
             progress(done, total)
 

@@ -117,6 +117,13 @@ class Chunk:
         """Bytes held for cell data: 0 for a chunk that is uniform in both layers."""
         return self.blocks.nbytes + self.light.nbytes
 
+    def release(self) -> None:
+        """Give the pool slots back: the chunk is being forgotten."""
+        for layer in (self.blocks, self.light):
+            if layer.slot >= 0:
+                layer.pool.release(layer.slot)
+                layer.slot = -1
+
 
 def chunk_of(x: int, y: int, z: int) -> tuple[int, int, int]:
     """The key of the chunk holding cell (x, y, z); floor division covers negatives."""

@@ -56,7 +56,17 @@ class World:
 
     height = WORLD_HEIGHT
 
-    def __init__(self) -> None:
+    def __init__(self, generator=None) -> None:
+        #: makes the blocks of a chunk column the first time it is needed (None: an empty world)
+        self.generator = generator
+        #: False while a streamer generates columns itself, in the background
+        self.auto_generate = True
+        self._generated: set[tuple[int, int]] = set()
+        self._generating = False
+        #: stored blocks of edited chunks, laid over the generated column when it is made
+        self._overrides: dict[tuple[int, int], dict[int, np.ndarray]] = {}
+        #: chunks a person changed (ever, including ones read from the file): what a world file keeps
+        self.edited_chunks: set[ChunkKey] = set()
         #: the file this world was last saved to or opened from (None: never saved)
         self.path: str | None = None
         #: what the world file keeps beside the chunks: seed, generator settings, camera, render settings
@@ -113,6 +123,7 @@ class World:
     def get_voxel(self, x: int, y: int, z: int) -> int:
         """The block id at (x, y, z); ValueError for y outside [0, 256)."""
         _check_y(y, y + 1)
+        self.ensure_columns((x, 0, z), (x + 1, 1, z + 1))
         key = chunk_of(x, y, z)
         return int(self._layer_view(key, "blocks")[x % CHUNK_SIZE, y % CHUNK_SIZE, z % CHUNK_SIZE])
 
@@ -125,6 +136,7 @@ class World:
         """The blocks of the box [lo, hi) as a new uint8 array indexed [x, y, z]."""
         lo, hi = _box(lo, hi)
         _check_y(lo[1], hi[1])
+        self.ensure_columns(lo, hi)
         return self.gather(lo, hi, "blocks")
 
     def set_region(self, lo: Iterable[int], blocks: np.ndarray) -> set[ChunkKey]:
@@ -139,8 +151,12 @@ class World:
         _check_y(lo[1], hi[1])
         if blocks.size == 0:
             return set()
+        reach = lighting.REACH
+        self.ensure_columns((lo[0] - reach, 0, lo[2] - reach), (hi[0] + reach, 1, hi[2] + reach))
         old = self.gather(lo, hi, "blocks")
         self.scatter(lo, blocks, "blocks")
+        if not self._generating:
+            self.edited_chunks.update(_keys_of(lo, hi))
         written = lighting.relight_after_edit(self, lo, hi, old, blocks)
         return self._mark_changed(lo, hi, written)
 
@@ -170,6 +186,7 @@ class World:
 
     def _light_byte(self, x: int, y: int, z: int) -> int:
         _check_y(y, y + 1)
+        self.ensure_columns((x, 0, z), (x + 1, 1, z + 1))
         key = chunk_of(x, y, z)
         return int(self._layer_view(key, "light")[x % CHUNK_SIZE, y % CHUNK_SIZE, z % CHUNK_SIZE])
 
@@ -177,6 +194,7 @@ class World:
         """(sun, block light) of the box [lo, hi), each a uint8 array indexed [x, y, z]."""
         lo, hi = _box(lo, hi)
         _check_y(lo[1], hi[1])
+        self.ensure_columns(lo, hi)
         light = self.gather(lo, hi, "light")
         return light >> 4, light & 15
 
@@ -197,7 +215,55 @@ class World:
                 stored = getattr(self._chunk_for_write(key), layer)
                 stored.writable()[src] = values[dst]
                 stored.compact()
-                self.unsaved_chunks.add(key)
+                if not self._generating:
+                    self.unsaved_chunks.add(key)
+
+    # ------------------------------------------------------------ generation
+    def ensure_columns(self, lo, hi) -> None:
+        """Generate every chunk column the box [lo, hi) touches in x and z that is not there yet."""
+        if self.generator is None or not self.auto_generate or self._generating:
+            return
+        for cx in range(lo[0] // CHUNK_SIZE, (hi[0] - 1) // CHUNK_SIZE + 1):
+            for cz in range(lo[2] // CHUNK_SIZE, (hi[2] - 1) // CHUNK_SIZE + 1):
+                if (cx, cz) not in self._generated:
+                    self.install_column(cx, cz, self.generator.column(cx, cz))
+
+    def is_generated(self, cx: int, cz: int) -> bool:
+        return self.generator is None or (cx, cz) in self._generated
+
+    def install_column(self, cx: int, cz: int, blocks: np.ndarray) -> set[ChunkKey]:
+        """Put a generated column (32 x 256 x 32) in place, with any stored edits laid over it, and light it.
+
+        The column was air until now, so the incremental relight makes its
+        light, and its neighbours', exactly what a full relight would: the
+        result is the same whichever order columns arrive in. Generated cells
+        are not edits: nothing here is marked unsaved.
+        """
+        self._generated.add((cx, cz))
+        for cy, stored in self._overrides.pop((cx, cz), {}).items():
+            blocks[:, cy * CHUNK_SIZE : (cy + 1) * CHUNK_SIZE, :] = stored
+        self._generating = True
+        try:
+            return self.set_region((cx * CHUNK_SIZE, 0, cz * CHUNK_SIZE), blocks)
+        finally:
+            self._generating = False
+
+    def drop_column(self, cx: int, cz: int) -> None:
+        """Forget a column that is far away (it comes back from the seed); edited ones are kept."""
+        keys = [(cx, cy, cz) for cy in range(CHUNKS_HIGH)]
+        if any(k in self.edited_chunks for k in keys):
+            return
+        for key in keys:
+            chunk = self._chunks.pop(key, None)
+            if chunk is not None:
+                chunk.release()
+        self._heights.pop((cx, cz), None)
+        self._generated.discard((cx, cz))
+
+    def set_override(self, key: ChunkKey, blocks: np.ndarray) -> None:
+        """Stored blocks of an edited chunk of a generated world, used when its column is made."""
+        self._overrides.setdefault((key[0], key[2]), {})[key[1]] = blocks
+        self.edited_chunks.add(key)
 
     # ---------------------------------------------------------------- saving
     @property
@@ -212,6 +278,7 @@ class World:
     def load_chunk(self, key: ChunkKey, blocks: np.ndarray | int, light: np.ndarray | int) -> None:
         """Put a stored chunk in place as it was saved: no relight, no change events
         (call `rebuild_heights` once every chunk is in)."""
+        self.edited_chunks.add(key)
         chunk = self._chunk_for_write(key)
         for layer, value in ((chunk.blocks, blocks), (chunk.light, light)):
             if isinstance(value, np.ndarray):
@@ -289,6 +356,9 @@ class World:
         code = method_code(method)
         if not 0 <= cy < CHUNKS_HIGH:
             raise ValueError(f"chunk y {cy} is outside the world (0..{CHUNKS_HIGH - 1})")
+        self.ensure_columns(
+            ((cx - 1) * CHUNK_SIZE, 0, (cz - 1) * CHUNK_SIZE), ((cx + 2) * CHUNK_SIZE, 1, (cz + 2) * CHUNK_SIZE)
+        )
         blocks, light = self.padded_chunk(cx, cy, cz)
         rows, faces, filled = mesh_padded(blocks, light, CHUNK_SIZE, OPAQUE, code, True)
         return ChunkMesh(as_quads(rows), naive_faces=6 * int(filled), culled_faces=int(faces))
@@ -318,6 +388,11 @@ def _box(lo, hi) -> tuple[tuple[int, int, int], tuple[int, int, int]]:
 def _check_y(y0: int, y1: int) -> None:
     if y0 < 0 or y1 > WORLD_HEIGHT:
         raise ValueError(f"y range [{y0}, {y1}) leaves the world [0, {WORLD_HEIGHT})")
+
+
+def _keys_of(lo, hi):
+    rx, ry, rz = chunk_range(lo, hi)
+    return {(cx, cy, cz) for cx in rx for cy in ry for cz in rz}
 
 
 def _pieces(lo, hi):

@@ -5,5 +5,6 @@ executor, tests and `voxedit render` the synchronous one.
 """
 
 from voxedit.jobs.mesh_jobs import Executor, MeshRequest, MeshResult, MeshScheduler, SyncExecutor, run_mesh_job
+from voxedit.jobs.streaming import ColumnStreamer
 
-__all__ = ["Executor", "MeshRequest", "MeshResult", "MeshScheduler", "SyncExecutor", "run_mesh_job"]
+__all__ = ["ColumnStreamer", "Executor", "MeshRequest", "MeshResult", "MeshScheduler", "SyncExecutor", "run_mesh_job"]

@@ -10,6 +10,8 @@ kernel never writes the margin.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from voxedit.blocks import EMISSION, OPAQUE
@@ -19,31 +21,78 @@ from voxedit.world.chunk import WORLD_HEIGHT
 REACH = 16
 
 
-def relight_after_edit(world, lo, hi, old: np.ndarray, new: np.ndarray):
-    """Update heights and light for the box [lo, hi) whose blocks went from `old` to `new`.
+@dataclass(frozen=True)
+class RelightJob:
+    """A copied window of blocks (as they will be) and light (as it was), and the cells that changed.
 
-    Returns the box (lo, hi) of cells whose light was written, or None.
+    Everything the kernel needs, owned by the job: a worker may run it.
     """
-    lowest_sky = _update_heights(world, lo, hi, old, new)
+
+    win_lo: tuple[int, int, int]
+    blocks: np.ndarray
+    light: np.ndarray
+    sun_seeds: np.ndarray
+    block_seeds: np.ndarray
+
+
+@dataclass(frozen=True)
+class RelightResult:
+    lo: tuple[int, int, int]
+    light: np.ndarray  # the written box of light
+
+    @property
+    def hi(self) -> tuple[int, int, int]:
+        return tuple(a + s for a, s in zip(self.lo, self.light.shape))
+
+
+def window(lo, hi, lowest_sky: int):
+    """The window [win_lo, win_hi) a change of the box [lo, hi) can reach (see the module docstring)."""
     win_lo = (lo[0] - REACH, max(-1, min(lo[1], lowest_sky) - REACH), lo[2] - REACH)
     win_hi = (hi[0] + REACH, min(WORLD_HEIGHT + 1, hi[1] + REACH), hi[2] + REACH)
+    return win_lo, win_hi
+
+
+def plan_relight(world, lo, hi, old: np.ndarray, new: np.ndarray, lowest_sky: int) -> RelightJob | None:
+    """Snapshot the window for a change of [lo, hi) from `old` to `new`; None when light cannot change.
+
+    The world may still hold `old` there: the snapshot gets `new` either way.
+    """
+    win_lo, win_hi = window(lo, hi, lowest_sky)
     origin = np.array([lo[i] - win_lo[i] for i in range(3)], np.int64)
     sun_seeds, block_seeds = changed_cells(old, new, OPAQUE, EMISSION, origin)
     if sun_seeds.size == 0 and block_seeds.size == 0:
         return None
     blocks = world.gather(win_lo, win_hi, "blocks")
-    light = world.gather(win_lo, win_hi, "light")
-    box = relight_window(blocks, light, OPAQUE, EMISSION, sun_seeds, block_seeds)
+    blocks[tuple(slice(o, o + n) for o, n in zip(origin, new.shape))] = new
+    return RelightJob(win_lo, blocks, world.gather(win_lo, win_hi, "light"), sun_seeds, block_seeds)
+
+
+def run_relight(job: RelightJob) -> RelightResult | None:
+    """Run the kernel on the job's own arrays; returns the written box of light."""
+    light = job.light.copy()
+    box = relight_window(job.blocks, light, OPAQUE, EMISSION, job.sun_seeds, job.block_seeds)
     if box[3] <= box[0]:
         return None
-    written_lo = tuple(int(box[i]) + win_lo[i] for i in range(3))
-    written_hi = tuple(int(box[i + 3]) + win_lo[i] for i in range(3))
+    lo = tuple(int(box[i]) + job.win_lo[i] for i in range(3))
     inner = tuple(slice(int(box[i]), int(box[i + 3])) for i in range(3))
-    world.scatter(written_lo, np.ascontiguousarray(light[inner]), "light")
-    return written_lo, written_hi
+    return RelightResult(lo, np.ascontiguousarray(light[inner]))
 
 
-def _update_heights(world, lo, hi, old, new) -> int:
+def relight_after_edit(world, lo, hi, old: np.ndarray, new: np.ndarray):
+    """Update heights and light for the box [lo, hi) whose blocks went from `old` to `new`.
+
+    Returns the box (lo, hi) of cells whose light was written, or None.
+    """
+    lowest_sky = update_heights(world, lo, hi, old, new)
+    job = plan_relight(world, lo, hi, old, new, lowest_sky)
+    result = None if job is None else run_relight(job)
+    if result is None:
+        return None
+    world.scatter(result.lo, result.light, "light")
+    return result.lo, result.hi
+
+
+def update_heights(world, lo, hi, old, new) -> int:
     """Store the new sky heights of the box's columns; return the lowest old or new one."""
     lo_xz, hi_xz = (lo[0], lo[2]), (hi[0], hi[2])
     before = world.heights(lo_xz, hi_xz)

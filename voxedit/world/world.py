@@ -8,6 +8,7 @@ out of date and tells the listeners which ones they are.
 
 from __future__ import annotations
 
+import zlib
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
@@ -45,6 +46,18 @@ class ChunkMesh:
     culled_faces: int
 
 
+@dataclass
+class ColumnPlan:
+    """A generated column on its way in: its blocks, the light job, and the versions it was planned against."""
+
+    cx: int
+    cz: int
+    blocks: np.ndarray
+    job: object  # lighting.RelightJob or None
+    versions: dict
+    light: object = None  # a RelightResult to write as it is (a dropped column coming back)
+
+
 _NEIGHBOUR_OFFSETS = [(dx, dy, dz) for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)]
 
 
@@ -65,6 +78,8 @@ class World:
         self._generating = False
         #: stored blocks of edited chunks, laid over the generated column when it is made
         self._overrides: dict[tuple[int, int], dict[int, np.ndarray]] = {}
+        #: the light of dropped columns, compressed: it comes back with them, so neighbours stay consistent
+        self._dropped_light: dict[tuple[int, int], bytes] = {}
         #: chunks a person changed (ever, including ones read from the file): what a world file keeps
         self.edited_chunks: set[ChunkKey] = set()
         #: the file this world was last saved to or opened from (None: never saved)
@@ -234,31 +249,72 @@ class World:
     def install_column(self, cx: int, cz: int, blocks: np.ndarray) -> set[ChunkKey]:
         """Put a generated column (32 x 256 x 32) in place, with any stored edits laid over it, and light it.
 
+        The same three steps as a streamer takes, on this thread: plan (snapshot the
+        window), relight the snapshot, finish (write it back).
+        """
+        plan = self.plan_column(cx, cz, blocks)
+        return self.finish_column(plan, None if plan.job is None else lighting.run_relight(plan.job))
+
+    def plan_column(self, cx: int, cz: int, blocks: np.ndarray) -> ColumnPlan:
+        """Snapshot what lighting a new column needs; `lighting.run_relight(plan.job)` may run on a worker.
+
         The column was air until now, so the incremental relight makes its
         light, and its neighbours', exactly what a full relight would: the
-        result is the same whichever order columns arrive in. Generated cells
-        are not edits: nothing here is marked unsaved.
+        result is the same whichever order columns arrive in.
         """
-        self._generated.add((cx, cz))
-        for cy, stored in self._overrides.pop((cx, cz), {}).items():
+        for cy, stored in self._overrides.get((cx, cz), {}).items():
             blocks[:, cy * CHUNK_SIZE : (cy + 1) * CHUNK_SIZE, :] = stored
+        lo, hi = (cx * CHUNK_SIZE, 0, cz * CHUNK_SIZE), ((cx + 1) * CHUNK_SIZE, WORLD_HEIGHT, (cz + 1) * CHUNK_SIZE)
+        if (cx, cz) in self._dropped_light:  # coming back: its light is known, and its neighbours expect it
+            return ColumnPlan(cx, cz, blocks, None, {}, _decompress_light(self._dropped_light[(cx, cz)], lo))
+        job = lighting.plan_relight(self, lo, hi, np.zeros_like(blocks), blocks, lowest_sky=0)
+        win_lo, win_hi = lighting.window(lo, hi, 0)
+        versions = {key: self.chunk_version(key) for key in _keys_of(win_lo, win_hi) if 0 <= key[1] < CHUNKS_HIGH}
+        return ColumnPlan(cx, cz, blocks, job, versions)
+
+    def finish_column(self, plan: ColumnPlan, light) -> set[ChunkKey] | None:
+        """Write a planned column and its light; None (and nothing written) if its window changed meanwhile.
+
+        Generated cells are not edits: nothing here is marked unsaved.
+        """
+        key = (plan.cx, plan.cz)
+        if key in self._generated or any(self.chunk_version(k) != v for k, v in plan.versions.items()):
+            return None
+        self._generated.add(key)
+        self._overrides.pop(key, None)
+        self._dropped_light.pop(key, None)
+        light = plan.light if light is None else light
+        lo = (plan.cx * CHUNK_SIZE, 0, plan.cz * CHUNK_SIZE)
+        hi = (lo[0] + CHUNK_SIZE, WORLD_HEIGHT, lo[2] + CHUNK_SIZE)
         self._generating = True
         try:
-            return self.set_region((cx * CHUNK_SIZE, 0, cz * CHUNK_SIZE), blocks)
+            self.scatter(lo, plan.blocks, "blocks")
+            lighting.update_heights(self, lo, hi, np.zeros_like(plan.blocks), plan.blocks)
+            if light is not None:
+                self.scatter(light.lo, light.light, "light")
         finally:
             self._generating = False
+        return self._mark_changed(lo, hi, None if light is None else (light.lo, light.hi))
 
-    def drop_column(self, cx: int, cz: int) -> None:
-        """Forget a column that is far away (it comes back from the seed); edited ones are kept."""
+    def generated_columns(self) -> list[tuple[int, int]]:
+        return list(self._generated)
+
+    def drop_column(self, cx: int, cz: int) -> bool:
+        """Forget a far column (its blocks come back from the seed, its light from a compressed copy);
+        an edited column is kept. Returns whether it was dropped."""
         keys = [(cx, cy, cz) for cy in range(CHUNKS_HIGH)]
-        if any(k in self.edited_chunks for k in keys):
-            return
+        if (cx, cz) not in self._generated or any(k in self.edited_chunks for k in keys):
+            return False
+        lo = (cx * CHUNK_SIZE, 0, cz * CHUNK_SIZE)
+        light = self.gather(lo, (lo[0] + CHUNK_SIZE, WORLD_HEIGHT, lo[2] + CHUNK_SIZE), "light")
+        self._dropped_light[(cx, cz)] = _compress_light(light)
         for key in keys:
             chunk = self._chunks.pop(key, None)
             if chunk is not None:
                 chunk.release()
         self._heights.pop((cx, cz), None)
         self._generated.discard((cx, cz))
+        return True
 
     def set_override(self, key: ChunkKey, blocks: np.ndarray) -> None:
         """Stored blocks of an edited chunk of a generated world, used when its column is made."""
@@ -388,6 +444,15 @@ def _box(lo, hi) -> tuple[tuple[int, int, int], tuple[int, int, int]]:
 def _check_y(y0: int, y1: int) -> None:
     if y0 < 0 or y1 > WORLD_HEIGHT:
         raise ValueError(f"y range [{y0}, {y1}) leaves the world [0, {WORLD_HEIGHT})")
+
+
+def _compress_light(light: np.ndarray) -> bytes:
+    return zlib.compress(light.tobytes(), 1)
+
+
+def _decompress_light(data: bytes, lo) -> lighting.RelightResult:
+    light = np.frombuffer(zlib.decompress(data), np.uint8).reshape(CHUNK_SIZE, WORLD_HEIGHT, CHUNK_SIZE)
+    return lighting.RelightResult(tuple(lo), light.copy())
 
 
 def _keys_of(lo, hi):

@@ -1,0 +1,118 @@
+"""Streaming terrain around the camera: generate and light columns on workers, nearest and in view first.
+
+Each column goes through two jobs: a worker generates its blocks (a pure
+function of the seed); the main thread snapshots the window its light can
+reach; a worker relights the snapshot; the main thread writes both back if
+nothing in the window changed meanwhile (else it is planned again). Columns
+in flight at the same time are at least two apart, so their windows never
+overlap. Meshing follows through the world's change events (the mesh
+scheduler). Columns beyond the render distance plus one are dropped, unless
+edited.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+from voxedit.jobs.mesh_jobs import Executor
+from voxedit.world import CHUNK_SIZE, World
+from voxedit.world.chunk import CHUNKS_HIGH
+from voxedit.world.lighting import run_relight
+
+Column = tuple[int, int]
+
+
+class ColumnStreamer:
+    """Keeps the columns within `distance` chunks of the camera generated, lit and (through events) meshed."""
+
+    def __init__(
+        self,
+        world: World,
+        executor: Executor,
+        distance: int = 8,
+        max_jobs: int = 2,
+        on_drop: Callable[[list], None] | None = None,
+    ):
+        if world.generator is None:
+            raise ValueError("streaming needs a world with a generator")
+        self.world = world
+        self.executor = executor
+        self.distance = distance
+        self.max_jobs = max_jobs
+        self.on_drop = on_drop
+        self.in_flight: set[Column] = set()
+        self.centre: Column = (0, 0)
+        world.auto_generate = False  # from now on columns arrive only through here
+
+    # ------------------------------------------------------------- status
+    def wanted(self, centre: Column | None = None) -> list[Column]:
+        """Columns within the render distance of `centre`, nearest first."""
+        cx, cz = centre or self.centre
+        r = self.distance
+        ring = range(-r, r + 1)
+        columns = [(cx + dx, cz + dz) for dx in ring for dz in ring if dx * dx + dz * dz <= r * r]
+        return sorted(columns, key=lambda c: (c[0] - cx) ** 2 + (c[1] - cz) ** 2)
+
+    @property
+    def queued(self) -> int:
+        """Columns within the distance still to generate."""
+        return sum(1 for c in self.wanted() if not self.world.is_generated(*c))
+
+    @property
+    def loaded_fraction(self) -> float:
+        wanted = self.wanted()
+        return sum(self.world.is_generated(*c) for c in wanted) / len(wanted)
+
+    # ------------------------------------------------------------- update
+    def update(self, x: float, z: float, forward: tuple[float, float] = (0.0, -1.0)) -> None:
+        """Call often (a few times a second) with the camera's position and ground-plane view direction."""
+        self.centre = (math.floor(x / CHUNK_SIZE), math.floor(z / CHUNK_SIZE))
+        self._drop_far()
+        for column in self._by_priority(forward):
+            if len(self.in_flight) >= self.max_jobs:
+                break
+            if all(max(abs(column[0] - f[0]), abs(column[1] - f[1])) >= 2 for f in self.in_flight):
+                self._start(column)
+
+    def _by_priority(self, forward) -> list[Column]:
+        cx, cz = self.centre
+        fx, fz = forward
+        todo = [c for c in self.wanted() if not self.world.is_generated(*c) and c not in self.in_flight]
+
+        def cost(c):
+            dx, dz = c[0] - cx, c[1] - cz
+            behind = dx * fx + dz * fz < 0 and dx * dx + dz * dz > 2
+            return dx * dx + dz * dz + (self.distance**2 / 2 if behind else 0)
+
+        return sorted(todo, key=cost)
+
+    def _drop_far(self) -> None:
+        cx, cz = self.centre
+        limit = (self.distance + 1) ** 2
+        far = [c for c in self.world.generated_columns() if (c[0] - cx) ** 2 + (c[1] - cz) ** 2 > limit]
+        dropped = []
+        for column in far:
+            if self.world.drop_column(*column):
+                dropped.extend((column[0], cy, column[1]) for cy in range(CHUNKS_HIGH))
+        if dropped and self.on_drop is not None:
+            self.on_drop(dropped)
+
+    # --------------------------------------------------------------- jobs
+    def _start(self, column: Column) -> None:
+        self.in_flight.add(column)
+        generator = self.world.generator
+        self.executor.submit(lambda c=column: generator.column(*c), lambda blocks, c=column: self._generated(c, blocks))
+
+    def _generated(self, column: Column, blocks) -> None:
+        if self.world.is_generated(*column) or column not in self.wanted():
+            self.in_flight.discard(column)
+            return
+        plan = self.world.plan_column(*column, blocks)
+        self.executor.submit(
+            lambda p=plan: None if p.job is None else run_relight(p.job), lambda light, p=plan: self._lit(p, light)
+        )
+
+    def _lit(self, plan, light) -> None:
+        self.in_flight.discard((plan.cx, plan.cz))
+        self.world.finish_column(plan, light)  # None when its window changed: the next update plans it again

@@ -50,6 +50,9 @@ def test_bench_quick_prints_targets_beside_figures():
     assert any("radius-8 sphere" in line and "<= 30" in line for line in lines)
     assert any("place or remove a torch" in line and "<= 5" in line for line in lines)
     assert any("save one changed chunk in a world of" in line for line in lines)
+    assert any("chunks generated + lit + meshed, 2 worker" in line and ">= 400" in line for line in lines)
+    assert any("first area" in line and "<= 5" in line for line in lines)
+    assert any("longest frame while streaming" in line for line in lines)
     assert any(line.strip().startswith("file size") and "MiB" in line for line in lines)
     assert any("triangles drawn, culled meshes" in line for line in lines)
 

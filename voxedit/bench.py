@@ -199,6 +199,72 @@ def _filled_world(chunks: int) -> World:
     return world
 
 
+def streaming_rows(distance: int, fly_seconds: float) -> list[Row]:
+    """Terrain streaming: chunks per second generated + lit + meshed (1 and 2 workers), time to the
+    first area, and frame times while flying across new land (frames drawn off-screen on the CPU adapter)."""
+    from voxedit.jobs import ColumnStreamer, MeshScheduler, PoolExecutor
+    from voxedit.terrain import TerrainGenerator, spawn_camera
+
+    generator = TerrainGenerator(seed=1)
+    rows = []
+    for workers in (1, 2):
+        world, executor = World(generator=generator), PoolExecutor(workers)
+        MeshScheduler(world, executor, lambda _batch: None)  # meshing counts; the meshes are not kept
+        streamer = ColumnStreamer(world, executor, distance, max_jobs=workers)
+        start = time.perf_counter()
+        while streamer.loaded_fraction < 1 or executor.busy:
+            streamer.update(16, 16)
+            if not executor.poll():
+                time.sleep(0.001)
+        seconds = time.perf_counter() - start
+        executor.shutdown()
+        chunks = len(world.generated_columns()) * 8
+        rows.append(
+            Row(
+                f"stream: chunks generated + lit + meshed, {workers} worker(s)",
+                chunks / seconds,
+                "chunks/s",
+                ">= 400" if workers == 2 else "",
+                chunks / seconds >= 400 if workers == 2 else None,
+            )
+        )
+        if workers == 2:
+            rows.append(_row(f"stream: first area (distance {distance}) complete", seconds, "s", 5))
+    rows += _flying_rows(generator, spawn_camera(generator), distance, fly_seconds)
+    return rows
+
+
+def _flying_rows(generator, camera, distance: int, fly_seconds: float) -> list[Row]:
+    """Fly at 40 blocks/s over new land for a while, drawing frames off-screen, and time each frame."""
+    from voxedit.jobs import ColumnStreamer, PoolExecutor
+    from voxedit.render.offscreen import OffscreenRenderer
+    from voxedit.render.renderer import RenderSettings
+
+    world = World(generator=generator)
+    executor = PoolExecutor(2)
+    offscreen = OffscreenRenderer(world, executor=executor)
+    streamer = ColumnStreamer(world, executor, distance, max_jobs=2, on_drop=offscreen.renderer.remove_meshes)
+    settings = RenderSettings(fog_chunks=distance)
+    frames, last = [], time.perf_counter()
+    start = last
+    while time.perf_counter() - start < fly_seconds:
+        now = time.perf_counter()
+        camera.x += 40.0 * (now - last)
+        last = now
+        streamer.update(camera.x, camera.z, (1.0, 0.0))
+        executor.poll()
+        begin = time.perf_counter()
+        offscreen.frame_ms(camera, (640, 360), settings, 1)
+        frames.append((time.perf_counter() - begin) * 1000)
+    executor.shutdown()
+    frames = frames[len(frames) // 10 :]  # skip the first fill
+    median, worst = statistics.median(frames), max(frames)
+    return [
+        Row(f"fly at 40 blocks/s over new land, 640x360: median frame ({len(frames)} frames)", median, "ms"),
+        Row("  longest frame while streaming", worst, "ms", f"<= {2 * median:.0f}", worst <= 2 * median),
+    ]
+
+
 def render_rows(radius: int, frames: int) -> list[Row]:
     """Frame time and triangles of a fixed view over `radius` chunk columns, greedy beside culled.
 
@@ -269,6 +335,7 @@ def main(argv: list[str] | None = None) -> int:
     if not args.no_render:
         rows += edit_rows(repeat=5 if args.quick else 30)
         rows += render_rows(radius=2 if args.quick else 8, frames=3 if args.quick else 20)
+        rows += streaming_rows(distance=2 if args.quick else 8, fly_seconds=3 if args.quick else 20)
     print(json.dumps([asdict(r) for r in rows], indent=1) if args.json else format_table(rows))
     return 0
 

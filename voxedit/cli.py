@@ -23,10 +23,10 @@ def build_parser() -> argparse.ArgumentParser:
     open_ = sub.add_parser("open", help="start the editor (the default)")
     open_.add_argument("path", nargs="?", help="a saved world to open")
     render = sub.add_parser("render", help="render a view off-screen to a PNG")
-    render.add_argument("world", nargs="?", help="a saved world (default: the demo scene)")
+    render.add_argument("world", nargs="?", help="a saved world (default: the procedural world of --seed)")
     render.add_argument("--out", required=True, help="PNG file to write")
     render.add_argument("--size", default="1280x720", type=_size, help="WIDTHxHEIGHT (default 1280x720)")
-    render.add_argument("--seed", type=int, default=0, help="seed of the generated world")
+    render.add_argument("--seed", type=int, default=1, help="seed of the generated world (default 1)")
     render.add_argument("--camera", type=_camera, help="x,y,z,yaw,pitch (degrees)")
     render.add_argument("--no-ao", action="store_true", help="turn ambient occlusion off")
     render.add_argument(
@@ -38,7 +38,7 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("--wireframe", action="store_true", help="draw triangle edges")
     render.add_argument("--chunk-borders", action="store_true", help="mark chunk borders")
     render.add_argument("--no-culling", action="store_true", help="draw every chunk (no frustum culling)")
-    render.add_argument("--radius", type=int, default=3, help="chunk columns around the origin to generate")
+    render.add_argument("--radius", type=int, default=4, help="chunk columns around the camera to generate")
     render.add_argument("--stats", action="store_true", help="print the frame's stats as JSON")
     bench = sub.add_parser("bench", help="benchmark the hot paths and print medians beside their targets")
     bench.add_argument("--quick", action="store_true", help="few repetitions, for a smoke test")
@@ -111,10 +111,11 @@ def _render(args) -> int:
     from PIL import Image
 
     from voxedit.camera import Camera
-    from voxedit.demo import START_CAMERA, demo_world
     from voxedit.render.gpu import NoAdapterError
     from voxedit.render.offscreen import OffscreenRenderer
     from voxedit.render.renderer import RenderSettings
+    from voxedit.terrain import TerrainGenerator, spawn_camera
+    from voxedit.world import World
 
     if args.world is not None:
         from voxedit.storage import WorldFileError, open_world
@@ -124,11 +125,15 @@ def _render(args) -> int:
         except WorldFileError as error:
             print(f"voxedit render: {error}", file=sys.stderr)
             return 1
+        start = spawn_camera(world.generator) if world.generator is not None else Camera()
+        camera = Camera(**{**vars(start), **world.metadata.get("camera", {})})
     else:
-        world = demo_world(args.radius, args.seed)
-    camera = Camera(**{**vars(START_CAMERA), **world.metadata.get("camera", {})})
+        world = World(generator=TerrainGenerator(seed=args.seed))
+        camera = spawn_camera(world.generator)
     if args.camera:
         camera.x, camera.y, camera.z, camera.yaw, camera.pitch = args.camera
+    r = args.radius * 32
+    world.ensure_columns((int(camera.x) - r, 0, int(camera.z) - r), (int(camera.x) + r, 1, int(camera.z) + r))
     settings = RenderSettings(
         ao=not args.no_ao,
         overlay=args.overlay,

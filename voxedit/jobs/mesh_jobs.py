@@ -127,3 +127,36 @@ class MeshScheduler:
             done = self._batches.pop(0)
             if done["results"]:
                 self.deliver(done["results"])
+
+
+class PoolExecutor:
+    """Runs jobs on a thread pool; `poll()` on the owning thread calls the finished jobs' `done`.
+
+    The headless counterpart of the window's QThreadPool executor (the bench's
+    streaming runs use it): results are handed over only when the owner asks,
+    as the Qt event loop would between frames.
+    """
+
+    def __init__(self, workers: int):
+        from concurrent.futures import ThreadPoolExecutor
+
+        self._pool = ThreadPoolExecutor(max_workers=workers)
+        self._pending: list = []
+
+    def submit(self, job, done) -> None:
+        self._pending.append((self._pool.submit(job), done))
+
+    def poll(self) -> int:
+        """Deliver every finished result; returns how many."""
+        finished = [(f, d) for f, d in self._pending if f.done()]
+        self._pending = [(f, d) for f, d in self._pending if not f.done()]
+        for future, done in finished:
+            done(future.result())
+        return len(finished)
+
+    @property
+    def busy(self) -> bool:
+        return bool(self._pending)
+
+    def shutdown(self) -> None:
+        self._pool.shutdown(wait=True)

@@ -19,13 +19,13 @@ OFFSCREEN_FORMAT = wgpu.TextureFormat.rgba8unorm
 class OffscreenRenderer:
     """A Renderer drawing into its own texture, for `voxedit render`, screenshots and tests."""
 
-    def __init__(self, world: World):
+    def __init__(self, world: World, executor=None):
         _, device = get_device()
         self.device = device
         self.renderer = Renderer(device, OFFSCREEN_FORMAT)
         self.renderer.set_world(world)
-        # meshing runs synchronously here: every edit is drawable as soon as it returns
-        self.scheduler = MeshScheduler(world, SyncExecutor(), self.renderer.apply_meshes)
+        # by default meshing runs synchronously: every edit is drawable as soon as it returns
+        self.scheduler = MeshScheduler(world, executor or SyncExecutor(), self.renderer.apply_meshes)
         self.scheduler.request(world.chunk_keys())
 
     def set_mesh_method(self, method: str) -> None:

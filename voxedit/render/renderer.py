@@ -96,6 +96,11 @@ class Renderer:
             self.store.remove(key)
         self.world = world
 
+    def remove_meshes(self, keys) -> None:
+        """Forget the meshes of chunks that were dropped from the world."""
+        for key in keys:
+            self.store.remove(key)
+
     def apply_meshes(self, results: dict) -> None:
         """Upload a batch of mesh results (key -> MeshResult) together, before the next frame."""
         for key, mesh in results.items():

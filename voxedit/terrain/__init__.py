@@ -3,6 +3,6 @@
 This layer imports neither Qt nor wgpu; it writes through the World API.
 """
 
-from voxedit.terrain.generator import TerrainGenerator
+from voxedit.terrain.generator import TerrainGenerator, spawn_camera
 
-__all__ = ["TerrainGenerator"]
+__all__ = ["TerrainGenerator", "spawn_camera"]

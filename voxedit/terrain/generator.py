@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from voxedit.blocks import block_id
+from voxedit.camera import Camera
 from voxedit.kernels.noise import fractal2_grid, noise3_grid, permutation
 from voxedit.world import CHUNK_SIZE, WORLD_HEIGHT
 
@@ -155,3 +156,15 @@ class TerrainGenerator:
         if 0 <= lx < CHUNK_SIZE and 0 <= lz < CHUNK_SIZE:
             blocks[lx, ground:top, lz] = _B["wood"]
             blocks[lx, ground - 1, lz] = _B["dirt"]
+
+
+def spawn_camera(generator: TerrainGenerator) -> Camera:
+    """A camera above the land nearest the origin, looking over it."""
+    heights = generator.heights(-256, -256, 512, 512)
+    land = np.argwhere(heights > generator.sea_level + 4)
+    if len(land) == 0:
+        x, z, ground = 0, 0, generator.sea_level
+    else:
+        x, z = land[np.argmin(((land - 256) ** 2).sum(axis=1))] - 256
+        ground = int(heights[x + 256, z + 256])
+    return Camera(x=float(x) + 0.5, y=float(ground + 28), z=float(z) + 0.5, yaw=30.0, pitch=-25.0)

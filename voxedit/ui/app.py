@@ -6,10 +6,13 @@ import sys
 
 from PySide6 import QtWidgets
 
-from voxedit.camera import Camera
-from voxedit.demo import START_CAMERA, demo_world
 from voxedit.render.gpu import NoAdapterError
+from voxedit.terrain import TerrainGenerator, spawn_camera
 from voxedit.ui.main_window import MainWindow
+from voxedit.world import World
+
+#: the world the editor opens with when given no file
+DEFAULT_SEED = 1
 
 
 def run_editor(path: str | None = None) -> int:
@@ -17,10 +20,9 @@ def run_editor(path: str | None = None) -> int:
     app = QtWidgets.QApplication.instance() or QtWidgets.QApplication(sys.argv[:1])
     app.setOrganizationName("voxedit")
     app.setApplicationName("voxedit")
-    world = demo_world()
-    world.unsaved_chunks.clear()  # the demo comes back from code: nothing to save yet
+    generator = TerrainGenerator(seed=DEFAULT_SEED)
     try:
-        window = MainWindow(world, camera=Camera(**vars(START_CAMERA)))
+        window = MainWindow(World(generator=generator), camera=spawn_camera(generator))
     except NoAdapterError as error:
         QtWidgets.QMessageBox.critical(None, "voxedit", str(error))
         return 1

@@ -9,11 +9,12 @@ from pathlib import Path
 
 from PySide6 import QtCore, QtWidgets
 
-from voxedit.demo import demo_world
 from voxedit.edit import EditGroup, commit
 from voxedit.export import export_glb
 from voxedit.storage import SUFFIX, WorldFileError, open_world, save_world
 from voxedit.storage.models import box_to_model, merge_models
+from voxedit.terrain import spawn_camera
+from voxedit.ui.terrain_stream import NewWorldDialog
 from voxedit.vox import VoxFormatError, read_vox, write_vox
 from voxedit.world import CHUNK_SIZE, WORLD_HEIGHT, World
 
@@ -95,8 +96,15 @@ class Document(QtCore.QObject):
         return answer == QtWidgets.QMessageBox.StandardButton.Discard
 
     def new(self) -> None:
-        if self.maybe_save():
-            self.replace_world(demo_world())
+        """A new generated world, from the settings of the New World dialog."""
+        if not self.maybe_save():
+            return
+        dialog = NewWorldDialog(int(self.window.viewport.settings.fog_chunks), self.window)
+        if dialog.exec() != QtWidgets.QDialog.DialogCode.Accepted:
+            return
+        generator = dialog.generator()
+        self.window.viewport.set_setting("fog_chunks", float(dialog.distance.value()))
+        self.replace_world(World(generator=generator), spawn_camera(generator))
 
     def open_dialog(self) -> None:
         if not self.maybe_save():
@@ -119,10 +127,10 @@ class Document(QtCore.QObject):
         self.add_recent(path)
         return True
 
-    def replace_world(self, world: World) -> None:
+    def replace_world(self, world: World, camera=None) -> None:
         self.world.remove_listener(self._on_world_changed)
         self.discard_recovery()
-        self.window.set_world(world)
+        self.window.set_world(world, camera)
         self._watch(world)
 
     # --------------------------------------------------------------- save

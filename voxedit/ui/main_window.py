@@ -15,6 +15,7 @@ from voxedit.ui.help import show_about, show_shortcuts
 from voxedit.ui.panels import editing_docks
 from voxedit.ui.preferences import Preferences, PreferencesDialog, apply_preferences, current_preferences
 from voxedit.ui.stats_panel import StatsPanel
+from voxedit.ui.terrain_stream import TerrainStream
 from voxedit.ui.viewport import Viewport
 from voxedit.world import World
 
@@ -48,8 +49,10 @@ class MainWindow(QtWidgets.QMainWindow):
         self.tool_actions: dict[str, QtGui.QAction] = {}
         self.document = Document(self)
         self.errors = ErrorReporter(self)
+        self.terrain: TerrainStream | None = None
         self._build_menus()
         self._restore_preferences()
+        self._follow_generator()
         self.statusBar().showMessage(f"Rendering with {self.viewport.presenter.adapter_name}")
         self.viewport.canvas.setFocus()
 
@@ -192,17 +195,30 @@ class MainWindow(QtWidgets.QMainWindow):
         dialog = PreferencesDialog(current_preferences(self), self)
         if dialog.exec() == QtWidgets.QDialog.DialogCode.Accepted:
             apply_preferences(self, dialog.values())
+            if self.terrain is not None:
+                self.terrain.set_distance(dialog.values().render_distance)
             self.save_preferences()
 
     # ---------------------------------------------------------------- world
-    def set_world(self, world: World) -> None:
-        """Show another world: fresh undo history, its saved camera if it has one."""
+    def set_world(self, world: World, camera: Camera | None = None) -> None:
+        """Show another world: fresh undo history, its saved camera (or `camera`), streaming if generated."""
         self.world = world
         self.editing.undo_stack.clear()
-        camera = world.metadata.get("camera")
-        if camera:
-            self.viewport.camera = replace(self.viewport.camera, **camera)
+        saved = world.metadata.get("camera")
+        if saved:
+            self.viewport.camera = replace(self.viewport.camera, **saved)
+        elif camera is not None:
+            self.viewport.camera = replace(camera, fov=self.viewport.camera.fov)
         self.viewport.set_world(world)
+        self._follow_generator()
+
+    def _follow_generator(self) -> None:
+        """Stream terrain around the camera while the world has a generator."""
+        if self.terrain is not None:
+            self.terrain.close()
+            self.terrain = None
+        if self.world.generator is not None:
+            self.terrain = TerrainStream(self, int(self.viewport.settings.fog_chunks))
 
     def store_view_in(self, world: World) -> None:
         """Put the camera and render settings into the world's metadata, to be saved with it."""
@@ -253,6 +269,8 @@ class MainWindow(QtWidgets.QMainWindow):
             return
         self.document.discard_recovery()
         self.save_preferences()
+        if self.terrain is not None:
+            self.terrain.close()
         self.errors.uninstall()
         self.viewport.shutdown()
         super().closeEvent(event)

@@ -6,20 +6,7 @@ from voxedit.blocks import block_id
 from voxedit.jobs import MeshScheduler, SyncExecutor
 from voxedit.world import World
 
-
-class DeferredExecutor:
-    """Holds jobs until `run_all`, like a busy pool."""
-
-    def __init__(self):
-        self.queue = []
-
-    def submit(self, job, done):
-        self.queue.append((job, done))
-
-    def run_all(self):
-        queue, self.queue = self.queue, []
-        for job, done in queue:
-            done(job())
+from .helpers import DeferredExecutor
 
 
 def test_a_change_is_delivered_as_one_batch():

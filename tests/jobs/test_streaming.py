@@ -6,20 +6,9 @@ from voxedit.jobs import ColumnStreamer, SyncExecutor
 from voxedit.terrain import TerrainGenerator
 from voxedit.world import World
 
+from .helpers import DeferredExecutor
+
 GEN = TerrainGenerator(seed=1, tree_density=0.2)
-
-
-class DeferredExecutor:
-    def __init__(self):
-        self.queue = []
-
-    def submit(self, job, done):
-        self.queue.append((job, done))
-
-    def run_all(self):
-        while self.queue:
-            job, done = self.queue.pop(0)
-            done(job())
 
 
 def stream_until_loaded(streamer, x, z, rounds=200):

@@ -241,28 +241,32 @@ class Document(QtCore.QObject):
         self.window.editing.push_done(group, f"Import {Path(path).name}")
 
     def export_vox_dialog(self) -> None:
-        box = self.window.ask_box("Export .vox", limit=256)
-        if box is None:
-            return
-        path, _ = QtWidgets.QFileDialog.getSaveFileName(self.window, "Export .vox", "model.vox", "MagicaVoxel (*.vox)")
-        if path:
-            try:
-                write_vox(path, *box_to_model(self.world, *box))
-            except (ValueError, OSError) as error:
-                self.show_error("Export .vox", str(error))
+        self._export_box(
+            "Export .vox",
+            256,
+            "model.vox",
+            "MagicaVoxel (*.vox)",
+            lambda path, box: write_vox(path, *box_to_model(self.world, *box)),
+        )
 
     def export_mesh_dialog(self) -> None:
-        box = self.window.ask_box("Export Mesh", limit=1024)
+        def write(path, box):
+            triangles = export_glb(self.world, path, *box)
+            self.window.statusBar().showMessage(f"Exported {triangles:,} triangles to {path}", 5000)
+
+        self._export_box("Export Mesh", 1024, "mesh.glb", "glTF binary (*.glb)", write)
+
+    def _export_box(self, title: str, limit: int, default_name: str, file_filter: str, write) -> None:
+        """Ask for a box and a file, then `write(path, box)`; a failure is shown in a dialog."""
+        box = self.window.ask_box(title, limit=limit)
         if box is None:
             return
-        path, _ = QtWidgets.QFileDialog.getSaveFileName(self.window, "Export Mesh", "mesh.glb", "glTF binary (*.glb)")
+        path, _ = QtWidgets.QFileDialog.getSaveFileName(self.window, title, default_name, file_filter)
         if path:
             try:
-                triangles = export_glb(self.world, path, *box)
+                write(path, box)
             except (ValueError, OSError) as error:
-                self.show_error("Export Mesh", str(error))
-                return
-            self.window.statusBar().showMessage(f"Exported {triangles:,} triangles to {path}", 5000)
+                self.show_error(title, str(error))
 
     def show_error(self, title: str, message: str) -> None:
         QtWidgets.QMessageBox.critical(self.window, title, message)

@@ -210,7 +210,7 @@ def streaming_rows(distance: int, fly_seconds: float) -> list[Row]:
     for workers in (1, 2):
         world, executor = World(generator=generator), PoolExecutor(workers)
         MeshScheduler(world, executor, lambda _batch: None)  # meshing counts; the meshes are not kept
-        streamer = ColumnStreamer(world, executor, distance, max_jobs=workers)
+        streamer = ColumnStreamer(world, executor, distance, max_jobs=2 * workers)
         start = time.perf_counter()
         while streamer.loaded_fraction < 1 or executor.busy:
             streamer.update(16, 16)
@@ -243,7 +243,7 @@ def _flying_rows(generator, camera, distance: int, fly_seconds: float) -> list[R
     world = World(generator=generator)
     executor = PoolExecutor(2)
     offscreen = OffscreenRenderer(world, executor=executor)
-    streamer = ColumnStreamer(world, executor, distance, max_jobs=2, on_drop=offscreen.renderer.remove_meshes)
+    streamer = ColumnStreamer(world, executor, distance, max_jobs=4, on_drop=offscreen.renderer.remove_meshes)
     settings = RenderSettings(fog_chunks=distance)
     frames, last = [], time.perf_counter()
     start = last

@@ -200,3 +200,132 @@ def changed_cells(old, new, opaque, emission, origin):
                     block[n_block] = p
                     n_block += 1
     return sun[:n_sun], block[:n_block]
+
+
+@njit(cache=True, nogil=True)
+def light_fresh_column(voxels, light, opaque, emission, x0, x1, z0, z1):
+    """Light a column [x0, x1) x [z0, z1) of the window that just replaced air.
+
+    Faster than seeding every changed cell, and exact: the column's cells are
+    set straight to their sky light (15 above the highest opaque cell, 0
+    below) and emission; the neighbours' light beside the column, which may
+    have come through the old air, is removed with the two-queue removal
+    (kept out of the column, which is already right); then light spreads
+    back from every valid source. Returns the box of written cells, as
+    `relight_window` does.
+    """
+    nx, ny, nz = voxels.shape
+    shape = (nx, ny, nz)
+    box = np.array([x0, 1, z0, x1, ny - 1, z1], np.int64)
+    column = (x0, x1, z0, z1)
+    emitters = np.empty(64, np.int64)
+    n_emitters = 0
+    for x in range(x0, x1):
+        for z in range(z0, z1):
+            sky = True
+            for y in range(ny - 2, 0, -1):
+                b = voxels[x, y, z]
+                if opaque[b]:
+                    sky = False
+                light[x, y, z] = ((15 if sky else 0) << 4) | emission[b]
+                if emission[b] > 1:
+                    emitters, n_emitters = _push(emitters, n_emitters, _pack(x, y, z))
+    tops = _column_tops(voxels, opaque, x0 - 1, x1 + 1, z0 - 1, z1 + 1)
+    for shift in (SUN_SHIFT, BLOCK_SHIFT):
+        removal = np.empty(4096, np.int64)
+        refill = np.empty(4096, np.int64)
+        n_removal = 0
+        n_refill = 0
+        for x in range(x0 - 1, x1 + 1):
+            for z in range(z0 - 1, z1 + 1):
+                if (x0 <= x < x1) == (z0 <= z < z1) or _in_margin(x, 1, z, shape):
+                    continue  # only the ring of cells beside the column's four sides
+                for y in range(1, ny - 1):
+                    level = _level(light, x, y, z, shift)
+                    if level == 0:
+                        continue
+                    if shift == SUN_SHIFT and level == 15:
+                        refill, n_refill = _push(refill, n_refill, _pack(x, y, z))  # open sky stays
+                        continue
+                    _set_level(light, x, y, z, shift, 0)
+                    _grow(box, x, y, z)
+                    removal, n_removal = _push(removal, n_removal, _pack(x, y, z) | (np.int64(level) << 30))
+        refill, n_refill = _unspread_outside(
+            voxels, light, emission, shift, column, removal, n_removal, refill, n_refill, box
+        )
+        if shift == SUN_SHIFT:
+            refill, n_refill = _push_sky_edges(voxels, light, opaque, tops, column, refill, n_refill)
+        else:
+            for i in range(n_emitters):
+                refill, n_refill = _push(refill, n_refill, emitters[i])
+        _spread(voxels, light, opaque, shift, refill, n_refill, box)
+    return box
+
+
+@njit(cache=True, nogil=True)
+def _unspread_outside(voxels, light, emission, shift, column, removal, n_removal, refill, n_refill, box):
+    """The removal pass of `_relight_channel`, never entering the column; removed emitters light up again."""
+    x0, x1, z0, z1 = column
+    shape = voxels.shape
+    sun = shift == SUN_SHIFT
+    head = 0
+    while head < n_removal:
+        entry = removal[head]
+        head += 1
+        level = entry >> 30
+        x, y, z = entry & _MASK10, (entry >> 10) & _MASK10, (entry >> 20) & _MASK10
+        for d in range(6):
+            px, py, pz = x + _DX[d], y + _DY[d], z + _DZ[d]
+            if x0 <= px < x1 and z0 <= pz < z1:
+                continue
+            nl = _level(light, px, py, pz, shift)
+            if nl == 0:
+                continue
+            fed = nl < level or (sun and d == _DOWN and level == 15 and nl == 15)
+            if fed and not _in_margin(px, py, pz, shape):
+                _set_level(light, px, py, pz, shift, 0)
+                _grow(box, px, py, pz)
+                removal, n_removal = _push(removal, n_removal, _pack(px, py, pz) | (np.int64(nl) << 30))
+            else:
+                refill, n_refill = _push(refill, n_refill, _pack(px, py, pz))
+    if not sun:
+        for i in range(n_removal):
+            refill, n_refill = _seed_emitter(voxels, light, emission, removal[i] & 0x3FFFFFFF, refill, n_refill)
+    return refill, n_refill
+
+
+@njit(cache=True, nogil=True)
+def _column_tops(voxels, opaque, x0, x1, z0, z1):
+    """Per column of the range: the window y of the first cell above its highest opaque cell."""
+    ny = voxels.shape[1]
+    tops = np.zeros((x1 - x0, z1 - z0), np.int64)
+    for x in range(x0, x1):
+        for z in range(z0, z1):
+            y = ny - 2
+            while y > 0 and not opaque[voxels[x, y, z]]:
+                y -= 1
+            tops[x - x0, z - z0] = y + 1
+    return tops
+
+
+@njit(cache=True, nogil=True)
+def _push_sky_edges(voxels, light, opaque, tops, column, queue, size):
+    """Queue the column's sky cells that sit beside a darker open cell.
+
+    Beside a sky cell at height y a cell can only be darker below its own
+    column's top, so only the heights between a column's top and its
+    neighbours' highest top are looked at.
+    """
+    x0, x1, z0, z1 = column
+    for x in range(x0, x1):
+        for z in range(z0, z1):
+            i, j = x - x0 + 1, z - z0 + 1
+            own = tops[i, j]
+            highest = max(tops[i - 1, j], tops[i + 1, j], tops[i, j - 1], tops[i, j + 1])
+            for y in range(own, highest):
+                for d in (0, 1, 4, 5):  # the four horizontal neighbours
+                    px, pz = x + _DX[d], z + _DZ[d]
+                    if not opaque[voxels[px, y, pz]] and _level(light, px, y, pz, SUN_SHIFT) < 14:
+                        queue, size = _push(queue, size, _pack(x, y, z))
+                        break
+    return queue, size

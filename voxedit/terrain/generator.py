@@ -18,6 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from voxedit.blocks import block_id
 from voxedit.camera import Camera
@@ -82,21 +83,7 @@ class TerrainGenerator:
         return blocks
 
     def _strata(self, height: np.ndarray) -> np.ndarray:
-        y = np.arange(WORLD_HEIGHT)[None, :, None]
-        h = height[:, None, :]
-        sea = self.sea_level
-        blocks = np.zeros((CHUNK_SIZE, WORLD_HEIGHT, CHUNK_SIZE), np.uint8)
-        blocks[y < h] = _B["stone"]
-        beach = (h >= sea - 3) & (h <= sea + 1)
-        soil = (y >= h - 4) & (y < h)
-        blocks[soil & ~beach & (h < sea + 45)] = _B["dirt"]
-        blocks[soil & beach] = _B["sand"]
-        top = y == h - 1
-        blocks[top & ~beach & (h > sea + 1) & (h < sea + 45)] = _B["grass"]
-        blocks[top & (h >= sea + 60)] = _B["snow"]
-        blocks[top & (h < sea - 3)] = _B["sand"]  # the sea floor
-        blocks[(y >= h) & (y < sea)] = _B["water"]
-        return blocks
+        return _strata_kernel(height, self.sea_level, _STRATA_BLOCKS)
 
     def _carve_caves(self, blocks: np.ndarray, height: np.ndarray, x0: int, z0: int) -> None:
         if self.cave_amount == 0:
@@ -106,15 +93,7 @@ class TerrainGenerator:
             noise3_grid(self._perm(layer), x0, 0, z0, CHUNK_SIZE, top, CHUNK_SIZE, scale)
             for layer, scale in ((4, 28.0), (5, 22.0))
         )
-        width = 0.035 + 0.09 * self.cave_amount
-        tunnel = (np.abs(first) < width) & (np.abs(second) < width)
-        y = np.arange(top)[None, :, None]
-        h = height[:, None, :]
-        # not near the bottom, not through the surface, never under (or beside) the sea
-        allowed = (y >= 5) & (y < h - 6) & (h > self.sea_level + 2)
-        cave = tunnel & allowed
-        view = blocks[:, :top, :]
-        view[cave & (view != 0)] = 0
+        _carve_kernel(blocks, height, first, second, 0.035 + 0.09 * self.cave_amount, self.sea_level)
 
     # -------------------------------------------------------------- trees
     def tree_sites(self, x0: int, z0: int, x1: int, z1: int) -> list[tuple[int, int, int]]:
@@ -156,6 +135,50 @@ class TerrainGenerator:
         if 0 <= lx < CHUNK_SIZE and 0 <= lz < CHUNK_SIZE:
             blocks[lx, ground:top, lz] = _B["wood"]
             blocks[lx, ground - 1, lz] = _B["dirt"]
+
+
+_STRATA_BLOCKS = np.array([_B[n] for n in ("stone", "dirt", "grass", "sand", "snow", "water")], np.uint8)
+
+
+@njit(cache=True, nogil=True)
+def _strata_kernel(height, sea, ids):
+    """Stone, dirt under grass, sand beaches and sea floor, snow on peaks, water up to the sea level."""
+    stone, dirt, grass, sand, snow, water = ids[0], ids[1], ids[2], ids[3], ids[4], ids[5]
+    blocks = np.zeros((height.shape[0], WORLD_HEIGHT, height.shape[1]), np.uint8)
+    for x in range(height.shape[0]):
+        for z in range(height.shape[1]):
+            h = height[x, z]
+            beach = sea - 3 <= h <= sea + 1
+            for y in range(h):
+                if y >= h - 4 and beach:
+                    blocks[x, y, z] = sand
+                elif y >= h - 4 and h < sea + 45:
+                    blocks[x, y, z] = dirt
+                else:
+                    blocks[x, y, z] = stone
+            top = h - 1
+            if h >= sea + 60:
+                blocks[x, top, z] = snow
+            elif h < sea - 3:
+                blocks[x, top, z] = sand  # the sea floor
+            elif not beach and sea + 1 < h < sea + 45:
+                blocks[x, top, z] = grass
+            for y in range(h, sea):
+                blocks[x, y, z] = water
+    return blocks
+
+
+@njit(cache=True, nogil=True)
+def _carve_kernel(blocks, height, first, second, width, sea):
+    """Air where both noise fields are near zero: not near the bottom or the surface, never under the sea."""
+    for x in range(height.shape[0]):
+        for z in range(height.shape[1]):
+            h = height[x, z]
+            if h <= sea + 2:
+                continue
+            for y in range(5, min(h - 6, first.shape[1])):
+                if abs(first[x, y, z]) < width and abs(second[x, y, z]) < width:
+                    blocks[x, y, z] = 0
 
 
 def spawn_camera(generator: TerrainGenerator) -> Camera:

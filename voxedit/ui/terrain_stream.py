@@ -23,7 +23,7 @@ class TerrainStream(QtCore.QObject):
             window.world,
             viewport.executor,
             distance,
-            max_jobs=workers,
+            max_jobs=2 * workers,
             on_drop=viewport.presenter.renderer.remove_meshes,
         )
         self.progress = QtWidgets.QProgressBar()

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from voxedit.blocks import EMISSION, OPAQUE
-from voxedit.kernels.light import changed_cells, relight_window
+from voxedit.kernels.light import changed_cells, light_fresh_column, relight_window
 from voxedit.world.chunk import WORLD_HEIGHT
 
 REACH = 16
@@ -33,6 +33,8 @@ class RelightJob:
     light: np.ndarray
     sun_seeds: np.ndarray
     block_seeds: np.ndarray
+    #: (x0, x1, z0, z1) in the window when the change is a whole column replacing air (a faster, exact kernel)
+    fresh_column: tuple | None = None
 
 
 @dataclass(frozen=True)
@@ -70,12 +72,26 @@ def plan_relight(world, lo, hi, old: np.ndarray, new: np.ndarray, lowest_sky: in
 def run_relight(job: RelightJob) -> RelightResult | None:
     """Run the kernel on the job's own arrays; returns the written box of light."""
     light = job.light.copy()
-    box = relight_window(job.blocks, light, OPAQUE, EMISSION, job.sun_seeds, job.block_seeds)
+    if job.fresh_column is not None:
+        box = light_fresh_column(job.blocks, light, OPAQUE, EMISSION, *job.fresh_column)
+    else:
+        box = relight_window(job.blocks, light, OPAQUE, EMISSION, job.sun_seeds, job.block_seeds)
     if box[3] <= box[0]:
         return None
     lo = tuple(int(box[i]) + job.win_lo[i] for i in range(3))
     inner = tuple(slice(int(box[i]), int(box[i + 3])) for i in range(3))
     return RelightResult(lo, np.ascontiguousarray(light[inner]))
+
+
+def plan_fresh_column(world, lo, hi, blocks: np.ndarray) -> RelightJob:
+    """Snapshot the window for a whole column of `blocks` replacing air at [lo, hi)."""
+    win_lo, win_hi = window(lo, hi, 0)
+    origin = [lo[i] - win_lo[i] for i in range(3)]
+    snapshot = world.gather(win_lo, win_hi, "blocks")
+    snapshot[tuple(slice(o, o + n) for o, n in zip(origin, blocks.shape))] = blocks
+    empty = np.zeros(0, np.int64)
+    column = (origin[0], origin[0] + blocks.shape[0], origin[2], origin[2] + blocks.shape[2])
+    return RelightJob(win_lo, snapshot, world.gather(win_lo, win_hi, "light"), empty, empty, column)
 
 
 def relight_after_edit(world, lo, hi, old: np.ndarray, new: np.ndarray):

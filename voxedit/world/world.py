@@ -267,7 +267,7 @@ class World:
         lo, hi = (cx * CHUNK_SIZE, 0, cz * CHUNK_SIZE), ((cx + 1) * CHUNK_SIZE, WORLD_HEIGHT, (cz + 1) * CHUNK_SIZE)
         if (cx, cz) in self._dropped_light:  # coming back: its light is known, and its neighbours expect it
             return ColumnPlan(cx, cz, blocks, None, {}, _decompress_light(self._dropped_light[(cx, cz)], lo))
-        job = lighting.plan_relight(self, lo, hi, np.zeros_like(blocks), blocks, lowest_sky=0)
+        job = lighting.plan_fresh_column(self, lo, hi, blocks)
         win_lo, win_hi = lighting.window(lo, hi, 0)
         versions = {key: self.chunk_version(key) for key in _keys_of(win_lo, win_hi) if 0 <= key[1] < CHUNKS_HIGH}
         return ColumnPlan(cx, cz, blocks, job, versions)

@@ -51,3 +51,15 @@ def test_closed_scheduler_ignores_changes():
     scheduler.close()
     world.set_voxel(0, 0, 0, "stone")
     assert batches == []
+
+
+def test_an_air_chunk_gets_an_empty_mesh_without_a_job():
+    world = World()
+    executor = DeferredExecutor()
+    batches = []
+    MeshScheduler(world, executor, batches.append)
+    world.set_voxel(31, 5, 5, "stone")  # chunk (0, 0, 0); its neighbour (1, 0, 0) stays air
+    jobs = {job.__defaults__[0].key for job, _ in executor.queue}
+    assert (0, 0, 0) in jobs and (1, 0, 0) not in jobs
+    executor.run_all()
+    assert len(batches[0][(1, 0, 0)].opaque) == 0 and len(batches[0][(0, 0, 0)].opaque) == 6

@@ -73,13 +73,16 @@ def run_mesh_job(request: MeshRequest) -> MeshResult:
     )
 
 
-def _mesh_or_drop(request: MeshRequest) -> MeshResult:
-    """`run_mesh_job`, but a failure comes back as a stale result, so its batch still completes."""
+def _mesh_or_drop(request: MeshRequest, current_version: Callable[[ChunkKey], int]) -> MeshResult:
+    """`run_mesh_job`, unless the chunk changed again before the job started (its result would be thrown
+    away); a failure comes back as a stale result too, so its batch still completes."""
+    empty = np.zeros((0, 3), np.uint32)
+    if current_version(request.key) != request.version:
+        return MeshResult(request.key, -1, empty, empty, 0, 0)
     try:
         return run_mesh_job(request)
     except Exception:
         logging.getLogger(__name__).exception("meshing chunk %s failed", request.key)
-        empty = np.zeros((0, 3), np.uint32)
         return MeshResult(request.key, -1, empty, empty, 0, 0)
 
 
@@ -114,9 +117,16 @@ class MeshScheduler:
         batch = {"waiting": set(keys), "results": {}}
         self._batches.append(batch)
         for key in keys:
+            if self.world.surely_empty(key):  # air in and around it: no faces, no job
+                empty = np.zeros((0, 3), np.uint32)
+                self._done(batch, MeshResult(key, self.world.chunk_version(key), empty, empty, 0, 0))
+                continue
             blocks, light = self.world.padded_chunk(*key)
             request = MeshRequest(key, self.world.chunk_version(key), blocks, light, self.method)
-            self.executor.submit(lambda r=request: _mesh_or_drop(r), lambda result, b=batch: self._done(b, result))
+            self.executor.submit(
+                lambda r=request: _mesh_or_drop(r, self.world.chunk_version),
+                lambda result, b=batch: self._done(b, result),
+            )
 
     def _done(self, batch: dict, result: MeshResult) -> None:
         batch["waiting"].discard(result.key)

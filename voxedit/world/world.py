@@ -376,6 +376,11 @@ class World:
             column[src[0], src[2]] = values[dst[0], dst[2]]
 
     # ---------------------------------------------------------------- meshing
+    def surely_empty(self, key: ChunkKey) -> bool:
+        """True when a chunk is air throughout: faces belong to the cells that show them, so it has no quad."""
+        chunk = self._chunks.get(key)
+        return chunk is None or (chunk.blocks.uniform and chunk.blocks.value == 0)
+
     def padded_chunk(self, cx: int, cy: int, cz: int) -> tuple[np.ndarray, np.ndarray]:
         """Blocks and light of a chunk plus its one-cell border, laid out by
         `padded_shape` (the chunk at [1, 33) on each axis)."""

@@ -13,7 +13,7 @@ struct Frame {
 };
 
 struct Chunk {
-    origin: vec4<f32>,
+    origin: vec4<f32>,  // xyz world corner, w the size of a cell (1, or 2 and more for far terrain)
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;
@@ -80,7 +80,7 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ii: u32,
     if positive {
         local = local + axis_vector(axis);
     }
-    var world = chunk.origin.xyz + local;
+    var world = chunk.origin.xyz + local * chunk.origin.w;
     if palette[block].a < 1.0 && face == 2u {
         // water and other see-through surfaces: a gentle wave
         let t = frame.camera.w;

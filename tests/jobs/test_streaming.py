@@ -69,3 +69,44 @@ def test_a_result_whose_window_changed_is_thrown_away_and_redone():
     assert not world.is_generated(0, 0)  # stale: dropped
     stream_until_loaded(streamer, 16, 16)
     assert world.is_generated(0, 0)
+
+
+def test_far_terrain_covers_the_ring_beyond_the_detail_without_gaps():
+    from voxedit.jobs.lod import LOD_SCALE
+
+    world = World(generator=GEN)
+    shown, dropped = [], []
+    streamer = ColumnStreamer(
+        world, SyncExecutor(), distance=2, lod_distance=6, on_lod=shown.extend, on_drop=dropped.extend
+    )
+    stream_until_loaded(streamer, 16, 16)
+    for _ in range(5):
+        streamer.update(16, 16)
+    covered = {
+        (t[0] * LOD_SCALE + i, t[1] * LOD_SCALE + j)
+        for t in streamer.lod_tiles
+        for i in range(LOD_SCALE)
+        for j in range(LOD_SCALE)
+    }
+    detailed = set(world.generated_columns())
+    # every column within 5 chunks is drawn: in detail or coarse, and the two never overlap once loaded
+    around = {(x, z) for x in range(-5, 6) for z in range(-5, 6) if x * x + z * z <= 25}
+    assert around <= covered | detailed
+    assert not covered & detailed
+    assert shown and all(m.scale == LOD_SCALE for m in shown)
+    assert all(len(m.opaque) + len(m.translucent) > 0 for m in shown)
+
+
+def test_coarse_tiles_give_way_to_detail_when_the_camera_comes_near():
+    world = World(generator=GEN)
+    dropped = []
+    streamer = ColumnStreamer(
+        world, SyncExecutor(), distance=2, lod_distance=8, on_lod=lambda m: None, on_drop=dropped.extend
+    )
+    stream_until_loaded(streamer, 16, 16)
+    streamer.update(16, 16)
+    far_tile = max(streamer.lod_tiles, key=lambda t: t[0])
+    stream_until_loaded(streamer, far_tile[0] * 64 + 32, 16)
+    streamer.update(far_tile[0] * 64 + 32, 16)
+    assert far_tile not in streamer.lod_tiles  # now detailed
+    assert any(key[0] == "lod" and key[1] == far_tile[0] and key[3] == far_tile[1] for key in dropped)

@@ -4,10 +4,15 @@ Each column goes through two jobs: a worker generates its blocks (a pure
 function of the seed); the main thread snapshots the window its light can
 reach; a worker relights the snapshot; the main thread writes both back if
 nothing in the window changed meanwhile (else it is planned again). Columns
-in flight at the same time are at least two apart, so their windows never
-overlap. Meshing follows through the world's change events (the mesh
+in flight at the same time are at least three apart, so their windows never
+share a chunk. Meshing follows through the world's change events (the mesh
 scheduler). Columns beyond the render distance plus one are dropped, unless
 edited.
+
+Beyond the render distance, out to `lod_distance`, tiles of 2 x 2 columns
+are drawn coarse (see `voxedit.jobs.lod`): the full-detail area is made of
+whole tiles, and a tile's coarse mesh stays until all four of its columns
+are in, so the two levels always meet without a gap.
 """
 
 from __future__ import annotations
@@ -15,12 +20,16 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 
+from voxedit.jobs.lod import LOD_SCALE, build_lod_meshes
 from voxedit.jobs.mesh_jobs import Executor
 from voxedit.world import CHUNK_SIZE, World
 from voxedit.world.chunk import CHUNKS_HIGH
 from voxedit.world.lighting import run_relight
 
 Column = tuple[int, int]
+#: columns in flight at once are at least this far apart: their windows then share no chunk, so one's
+#: writing never makes the other's snapshot stale
+MIN_APART = 3
 
 
 class ColumnStreamer:
@@ -33,6 +42,8 @@ class ColumnStreamer:
         distance: int = 8,
         max_jobs: int = 2,
         on_drop: Callable[[list], None] | None = None,
+        lod_distance: int = 0,
+        on_lod: Callable[[list], None] | None = None,
     ):
         if world.generator is None:
             raise ValueError("streaming needs a world with a generator")
@@ -43,15 +54,22 @@ class ColumnStreamer:
         self.on_drop = on_drop
         self.in_flight: set[Column] = set()
         self.centre: Column = (0, 0)
+        self.lod_distance = lod_distance
+        self.on_lod = on_lod  # on_lod(meshes) to show, on_drop(keys) also removes coarse meshes
+        self.lod_tiles: dict[Column, list] = {}  # shown tiles -> their mesh keys
+        self._lod_in_flight: set[Column] = set()
         world.auto_generate = False  # from now on columns arrive only through here
 
     # ------------------------------------------------------------- status
     def wanted(self, centre: Column | None = None) -> list[Column]:
-        """Columns within the render distance of `centre`, nearest first."""
+        """Columns within the render distance of `centre`, nearest first; with far terrain on, every
+        column of each tile that reaches into the distance, so that the detailed area is whole tiles."""
         cx, cz = centre or self.centre
         r = self.distance
         ring = range(-r, r + 1)
-        columns = [(cx + dx, cz + dz) for dx in ring for dz in ring if dx * dx + dz * dz <= r * r]
+        columns = {(cx + dx, cz + dz) for dx in ring for dz in ring if dx * dx + dz * dz <= r * r}
+        if self.lod_distance:
+            columns = {c for tile in {_tile_of(c) for c in columns} for c in _columns_of(tile)}
         return sorted(columns, key=lambda c: (c[0] - cx) ** 2 + (c[1] - cz) ** 2)
 
     @property
@@ -69,10 +87,12 @@ class ColumnStreamer:
         """Call often (a few times a second) with the camera's position and ground-plane view direction."""
         self.centre = (math.floor(x / CHUNK_SIZE), math.floor(z / CHUNK_SIZE))
         self._drop_far()
+        if self.lod_distance:
+            self._update_far_terrain()
         for column in self._by_priority(forward):
             if len(self.in_flight) >= self.max_jobs:
                 break
-            if all(max(abs(column[0] - f[0]), abs(column[1] - f[1])) >= 2 for f in self.in_flight):
+            if all(max(abs(column[0] - f[0]), abs(column[1] - f[1])) >= MIN_APART for f in self.in_flight):
                 self._start(column)
 
     def _by_priority(self, forward) -> list[Column]:
@@ -90,13 +110,52 @@ class ColumnStreamer:
     def _drop_far(self) -> None:
         cx, cz = self.centre
         limit = (self.distance + 1) ** 2
-        far = [c for c in self.world.generated_columns() if (c[0] - cx) ** 2 + (c[1] - cz) ** 2 > limit]
+        keep = set(self.wanted())  # whole tiles when far terrain is on: they may reach past the distance
+        far = [
+            c for c in self.world.generated_columns() if c not in keep and (c[0] - cx) ** 2 + (c[1] - cz) ** 2 > limit
+        ]
         dropped = []
         for column in far:
             if self.world.drop_column(*column):
                 dropped.extend((column[0], cy, column[1]) for cy in range(CHUNKS_HIGH))
         if dropped and self.on_drop is not None:
             self.on_drop(dropped)
+
+    # ----------------------------------------------------------- far terrain
+    def _update_far_terrain(self) -> None:
+        cx, cz = self.centre
+        detailed = {_tile_of(c) for c in self.wanted()}
+        r = self.lod_distance / LOD_SCALE
+        tx, tz = _tile_of((cx, cz))
+        span = range(-math.ceil(r) - 1, math.ceil(r) + 2)
+        near = {(tx + dx, tz + dz) for dx in span for dz in span if dx * dx + dz * dz <= r * r}
+        wanted = near - detailed
+        gone = [
+            t
+            for t in self.lod_tiles
+            if t not in near or (t in detailed and all(self.world.is_generated(*c) for c in _columns_of(t)))
+        ]
+        keys = [k for t in gone for k in self.lod_tiles.pop(t)]
+        if keys and self.on_drop is not None:
+            self.on_drop(keys)
+        todo = sorted(
+            (t for t in wanted if t not in self.lod_tiles and t not in self._lod_in_flight),
+            key=lambda t: (t[0] - tx) ** 2 + (t[1] - tz) ** 2,
+        )
+        generator = self.world.generator
+        for tile in todo[: max(0, 2 * self.max_jobs - len(self._lod_in_flight))]:
+            self._lod_in_flight.add(tile)
+            self.executor.submit(
+                lambda t=tile, g=generator: build_lod_meshes(g, *t), lambda meshes, t=tile: self._lod_built(t, meshes)
+            )
+
+    def _lod_built(self, tile: Column, meshes: list) -> None:
+        self._lod_in_flight.discard(tile)
+        if tile in self.lod_tiles or not meshes:
+            return
+        self.lod_tiles[tile] = [m.key for m in meshes]
+        if self.on_lod is not None:
+            self.on_lod(meshes)
 
     # --------------------------------------------------------------- jobs
     def _start(self, column: Column) -> None:
@@ -116,3 +175,11 @@ class ColumnStreamer:
     def _lit(self, plan, light) -> None:
         self.in_flight.discard((plan.cx, plan.cz))
         self.world.finish_column(plan, light)  # None when its window changed: the next update plans it again
+
+
+def _tile_of(column: Column) -> Column:
+    return (column[0] // LOD_SCALE, column[1] // LOD_SCALE)
+
+
+def _columns_of(tile: Column) -> list[Column]:
+    return [(tile[0] * LOD_SCALE + i, tile[1] * LOD_SCALE + j) for i in range(LOD_SCALE) for j in range(LOD_SCALE)]

@@ -30,6 +30,8 @@ class ChunkEntry:
     slot: int  # origin slot
     naive_faces: int
     culled_faces: int
+    lo: tuple  # world box the mesh lies in, for culling
+    hi: tuple
 
     @property
     def quads(self) -> int:
@@ -52,8 +54,22 @@ class ChunkStore:
         self._grow_slots(256)
 
     # ------------------------------------------------------------- uploads
-    def upload(self, key, opaque: np.ndarray, translucent: np.ndarray, naive_faces: int, culled_faces: int) -> None:
-        """Put a chunk's packed quads (uint32 rows of WORDS_PER_QUAD) on the GPU, replacing any old mesh."""
+    def upload(
+        self,
+        key,
+        opaque: np.ndarray,
+        translucent: np.ndarray,
+        naive_faces: int,
+        culled_faces: int,
+        origin=None,
+        scale: int = 1,
+    ) -> None:
+        """Put a mesh's packed quads (uint32 rows of WORDS_PER_QUAD) on the GPU, replacing any old one.
+
+        A chunk's mesh sits at its chunk's corner; a coarse far-terrain mesh
+        passes its own `origin` and the `scale` of its cells (2: each cell is 2
+        blocks a side).
+        """
         self.remove(key)
         count = len(opaque) + len(translucent)
         if count == 0:
@@ -65,9 +81,10 @@ class ChunkStore:
         data = np.concatenate([opaque, translucent]).astype(np.uint32, copy=False)
         self._device.queue.write_buffer(self.quad_buffer, start * QUAD_BYTES, data)
         slot = self._alloc_slot()
-        origin = np.array([key[0] * 32, key[1] * 32, key[2] * 32, 0], np.float32)
-        self._device.queue.write_buffer(self.origin_buffer, slot * ORIGIN_STRIDE, origin)
-        self.entries[key] = ChunkEntry(start, len(opaque), len(translucent), slot, naive_faces, culled_faces)
+        lo = tuple(origin) if origin is not None else (key[0] * 32, key[1] * 32, key[2] * 32)
+        self._device.queue.write_buffer(self.origin_buffer, slot * ORIGIN_STRIDE, np.array([*lo, scale], np.float32))
+        hi = tuple(v + 32 * scale for v in lo)
+        self.entries[key] = ChunkEntry(start, len(opaque), len(translucent), slot, naive_faces, culled_faces, lo, hi)
 
     def remove(self, key) -> None:
         entry = self.entries.pop(key, None)

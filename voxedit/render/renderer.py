@@ -62,9 +62,9 @@ class FrameStats:
         return asdict(self)
 
 
-def _back_to_front(keys, position) -> list:
-    """Chunk keys ordered furthest first, so blended surfaces compose correctly."""
-    centres = np.array(keys, np.float64).reshape(-1, 3) * CHUNK_SIZE + CHUNK_SIZE / 2
+def _back_to_front(entries: dict, keys, position) -> list:
+    """Keys ordered furthest first, so blended surfaces compose correctly."""
+    centres = np.array([np.add(entries[k].lo, entries[k].hi) / 2 for k in keys], np.float64).reshape(-1, 3)
     order = np.argsort(-np.sum((centres - position) ** 2, axis=1))
     return [keys[i] for i in order]
 
@@ -100,6 +100,11 @@ class Renderer:
         """Forget the meshes of chunks that were dropped from the world."""
         for key in keys:
             self.store.remove(key)
+
+    def apply_far_meshes(self, meshes) -> None:
+        """Upload coarse far-terrain meshes (voxedit.jobs.lod.LodMesh)."""
+        for m in meshes:
+            self.store.upload(m.key, m.opaque, m.translucent, 0, 0, origin=m.origin, scale=m.scale)
 
     def apply_meshes(self, results: dict) -> None:
         """Upload a batch of mesh results (key -> MeshResult) together, before the next frame."""
@@ -211,7 +216,7 @@ class Renderer:
         for entry in visible.values():
             self._draw_range(pass_, entry, entry.start, entry.opaque, stats)
         pass_.set_pipeline(self._blended)
-        for key in _back_to_front([k for k, e in visible.items() if e.translucent], camera.position):
+        for key in _back_to_front(visible, [k for k, e in visible.items() if e.translucent], camera.position):
             entry = visible[key]
             self._draw_range(pass_, entry, entry.start + entry.opaque, entry.translucent, stats)
         pass_.end()
@@ -240,12 +245,13 @@ class Renderer:
             )
         if not entries:
             return {}, stats
-        keys = np.array(list(entries), np.float64)
         if settings.frustum_culling:
             planes = frustum_planes(camera.view_projection())
-            inside = boxes_in_frustum(planes, keys * CHUNK_SIZE, (keys + 1) * CHUNK_SIZE)
+            lo = np.array([e.lo for e in entries.values()], np.float64)
+            hi = np.array([e.hi for e in entries.values()], np.float64)
+            inside = boxes_in_frustum(planes, lo, hi)
         else:
-            inside = np.ones(len(keys), bool)
+            inside = np.ones(len(entries), bool)
         visible = {k: e for (k, e), keep in zip(entries.items(), inside) if keep}
         stats.chunks_visible = len(visible)
         stats.chunks_culled = len(entries) - len(visible)

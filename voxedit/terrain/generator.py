@@ -95,6 +95,33 @@ class TerrainGenerator:
         )
         _carve_kernel(blocks, height, first, second, 0.035 + 0.09 * self.cave_amount, self.sea_level)
 
+    # ---------------------------------------------------------- far terrain
+    def lod_tile(self, tx: int, tz: int, scale: int) -> np.ndarray:
+        """Coarse blocks of the square of `scale` x `scale` chunk columns at tile (tx, tz): one cell per
+        `scale`³ blocks, as tall as its highest block, (32, 256 // scale, 32). No caves and no trees."""
+        side = CHUNK_SIZE * scale
+        fine = self.heights(tx * side, tz * side, side, side)
+        highest = fine.reshape(CHUNK_SIZE, scale, CHUNK_SIZE, scale).max(axis=(1, 3))
+        coarse = -(-highest // scale)  # rounded up: the coarse surface never dips below the fine one
+        sea = -(-self.sea_level // scale)
+        blocks = _strata_kernel(coarse, sea, _STRATA_BLOCKS)[:, : WORLD_HEIGHT // scale, :]
+        # the surface block follows the fine rules (beach, grass, snow) of the highest fine column
+        top = blocks[np.arange(CHUNK_SIZE)[:, None], coarse - 1, np.arange(CHUNK_SIZE)[None, :]]
+        fine_top = self._strata_top(highest)
+        blocks[np.arange(CHUNK_SIZE)[:, None], coarse - 1, np.arange(CHUNK_SIZE)[None, :]] = np.where(
+            top == _B["water"], top, fine_top
+        )
+        return np.ascontiguousarray(blocks)
+
+    def _strata_top(self, height: np.ndarray) -> np.ndarray:
+        sea = self.sea_level
+        top = np.full(height.shape, _B["stone"], np.uint8)
+        top[(height > sea + 1) & (height < sea + 45)] = _B["grass"]
+        top[(height >= sea - 3) & (height <= sea + 1)] = _B["sand"]
+        top[height < sea - 3] = _B["sand"]
+        top[height >= sea + 60] = _B["snow"]
+        return top
+
     # -------------------------------------------------------------- trees
     def tree_sites(self, x0: int, z0: int, x1: int, z1: int) -> list[tuple[int, int, int]]:
         """(x, z, trunk height) of every tree candidate whose trunk stands in [x0, x1) x [z0, z1)."""

@@ -6,19 +6,24 @@ import logging
 
 from PySide6 import QtCore
 
+_FAILED = object()
+
 
 class _Relay(QtCore.QObject):
     """Lives on the main thread; a signal emitted from a worker reaches it queued."""
 
-    finished = QtCore.Signal(object, object)  # done callback, result
+    finished = QtCore.Signal(object, object, object)  # the job, its done callback, its result
 
-    def __init__(self):
+    def __init__(self, running: set):
         super().__init__()
+        self._running = running
         self.finished.connect(self._on_finished)
 
-    @QtCore.Slot(object, object)
-    def _on_finished(self, done, result) -> None:
-        done(result)
+    @QtCore.Slot(object, object, object)
+    def _on_finished(self, job, done, result) -> None:
+        self._running.discard(job)
+        if result is not _FAILED:
+            done(result)
 
 
 class _Job(QtCore.QRunnable):
@@ -31,8 +36,8 @@ class _Job(QtCore.QRunnable):
             result = self._job()
         except Exception:  # a worker must never take the pool down: log it (the window shows it)
             logging.getLogger("voxedit.jobs").exception("a background job failed")
-            return
-        self._relay.finished.emit(self._done, result)
+            result = _FAILED
+        self._relay.finished.emit(self, self._done, result)
 
 
 class QThreadPoolExecutor:
@@ -40,10 +45,15 @@ class QThreadPoolExecutor:
 
     def __init__(self, pool: QtCore.QThreadPool | None = None):
         self.pool = pool or QtCore.QThreadPool.globalInstance()
-        self._relay = _Relay()
+        # runnables are kept until they report back: one the garbage collector took would never run
+        self._running: set = set()
+        self._relay = _Relay(self._running)
 
     def submit(self, job, done) -> None:
-        self.pool.start(_Job(job, done, self._relay))
+        runnable = _Job(job, done, self._relay)
+        runnable.setAutoDelete(False)
+        self._running.add(runnable)
+        self.pool.start(runnable)
 
     def wait(self, msecs: int = 30_000) -> bool:
         """Block until queued jobs finish (tests and shutdown only)."""

@@ -10,21 +10,29 @@ from PySide6 import QtCore, QtWidgets
 from voxedit.jobs import ColumnStreamer
 from voxedit.terrain import TerrainGenerator
 
+#: far terrain is drawn coarse out to this many times the render distance
+FAR_TERRAIN_FACTOR = 3
+
 
 class TerrainStream(QtCore.QObject):
     """Drives a ColumnStreamer from the viewport's camera while the window shows a generated world."""
 
-    def __init__(self, window, distance: int):
+    def __init__(self, window, distance: int, lod_distance: int | None = None):
         super().__init__(window)
         self.window = window
         viewport = window.viewport
         workers = max(1, QtCore.QThreadPool.globalInstance().maxThreadCount())
+        # load the compiled kernels on this thread first: numba's first call from two pool threads at once
+        # can stall (seen with the cave noise), and a column is a few milliseconds once they are loaded
+        window.world.generator.column(0, 0)
         self.streamer = ColumnStreamer(
             window.world,
             viewport.executor,
             distance,
             max_jobs=2 * workers,
             on_drop=viewport.presenter.renderer.remove_meshes,
+            lod_distance=lod_distance if lod_distance is not None else FAR_TERRAIN_FACTOR * distance,
+            on_lod=self._on_far_meshes,
         )
         self.progress = QtWidgets.QProgressBar()
         self.progress.setMaximumWidth(220)
@@ -37,10 +45,17 @@ class TerrainStream(QtCore.QObject):
         self.timer.timeout.connect(self._on_timer_tick)
         self.timer.start()
         self._first_area_done = False
+        window.viewport.set_setting("fog_chunks", float(self.streamer.lod_distance or distance))
         self._on_timer_tick()
 
     def set_distance(self, distance: int) -> None:
         self.streamer.distance = distance
+        self.streamer.lod_distance = FAR_TERRAIN_FACTOR * distance
+        self.window.viewport.set_setting("fog_chunks", float(self.streamer.lod_distance))
+
+    def _on_far_meshes(self, meshes) -> None:
+        self.window.viewport.presenter.renderer.apply_far_meshes(meshes)
+        self.window.viewport.request_draw()
 
     def _on_timer_tick(self) -> None:
         camera = self.window.viewport.camera

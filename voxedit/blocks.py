@@ -41,8 +41,10 @@ class Block:
 _BY_NAME: dict[str, Block] = {}
 _BY_ID: list[Block] = []
 
-#: OPAQUE[id] is 1 where that block is opaque (unused ids stay 0; voxels never hold them).
-OPAQUE = np.zeros(MAX_BLOCKS, dtype=np.uint8)
+#: OPAQUE[id] is 1 where that block is opaque. Unused ids count as opaque (voxels never
+#: hold them), so the see-through ids are exactly those of registered blocks, and the
+#: mesher can test a voxel against that short list instead of looking each one up.
+OPAQUE = np.ones(MAX_BLOCKS, dtype=np.uint8)
 #: EMISSION[id] is the block light the block emits.
 EMISSION = np.zeros(MAX_BLOCKS, dtype=np.uint8)
 #: COLORS[id] is the display colour as RGB bytes.

@@ -2,13 +2,18 @@
 
 The input is a *padded* voxel array: the box to mesh plus a one-cell border
 that is read (for culling, AO and light) but never meshed. Each (x, y) column
-of the box becomes two 64-bit words over z: which cells are non-air and which
+of the box becomes 64-bit words over z: which cells are non-air and which
 are opaque. Face visibility for all six directions then costs one word
 operation per column (neighbouring columns for X and Y, a shift for Z), so the
-kernel only ever touches cells that actually show a face. The greedy merge
-walks those visibility bits with count-trailing-zeros in exactly the order of
-the classic slice-by-slice mask scan, which makes its output identical to
-that scan's (see `mesh_reference.greedy_reference`).
+kernel only ever touches cells that actually show a face.
+
+A face's AO depends on the opacity of the 3 x 3 cells in front of it. Those
+come from three opacity words, one per row of the face's slice, as 3-bit
+windows, and index a 512-entry table. Z faces run along y, so the opacity
+words are also kept transposed (words over y). The greedy merge walks the
+visibility bits with count-trailing-zeros in exactly the order of the classic
+slice-by-slice mask scan, which makes its output identical to that scan's
+(see `mesh_reference.greedy_reference`).
 
 Output rows are int16: x, y, z, face, du, dv, block, ao0..ao3 and, when light
 is meshed, sun0..sun3 and blocklight0..blocklight3, so the caller can view
@@ -19,94 +24,88 @@ import numpy as np
 from numba import njit
 from numba.cpython.unsafe.numbers import trailing_zeros
 
+from voxedit.kernels.bits import equal32, equal64, matches32, matches64, popcount, shift_pair
+
 NAIVE, CULLED, GREEDY = 0, 1, 2
 BASE_COLUMNS = 11
 LIGHT_COLUMNS = 19
 
 _ONE = np.uint64(1)
+_SEVEN = np.uint64(7)
 
 
 def padded_shape(shape):
-    """The array shape that holds a box of `shape` plus its one-cell border,
-    z rows rounded up to whole 64-bit words for `_column_masks`."""
+    """The array shape that holds a box of `shape` plus its one-cell border.
+    z rows are 40 bytes long for a depth up to 32 and 72 up to 64, so that
+    `_column_masks` reads a column's cells as one 32- or 64-byte vector from z = 1
+    (and z = 2 for the +Z neighbour)."""
     nx, ny, nz = shape
-    return (nx + 2, ny + 2, (nz + 2 + 7) // 8 * 8)
+    return (nx + 2, ny + 2, 40 if nz <= 32 else 72)
 
 
-_LOW7 = np.uint64(0x7F7F7F7F7F7F7F7F)
-_GATHER_LOW_BITS = np.uint64(0x0102040810204080)
-_BYTE = np.uint64(0xFF)
+@njit(cache=True, nogil=True)
+def _see_through_ids(opaque):
+    """The ids other than air that are not opaque (see `voxedit.blocks.OPAQUE`)."""
+    ids = np.empty(opaque.size, np.uint8)
+    count = 0
+    for block in range(1, opaque.size):
+        if not opaque[block]:
+            ids[count] = block
+            count += 1
+    return ids[:count]
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _nonzero_bytes(w):
-    """Bit i set where byte i of `w` is not zero (SWAR: eight cells per operation)."""
-    high = (((w & _LOW7) + _LOW7) | w) & ~_LOW7
-    return ((high >> np.uint64(7)) * _GATHER_LOW_BITS) >> np.uint64(56)
+def _cells_matching(flat, start, value, wide):
+    return matches64(flat, start, value) if wide else matches32(flat, start, value)
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _place(bits, k):
-    """Move the 8 bits of byte word k to bit positions z = 8 k - 1 .. 8 k + 6 (byte 0 is the border)."""
-    if k == 0:
-        return bits >> _ONE
-    return bits << np.uint64(8 * k - 1) if 8 * k - 1 < 64 else np.uint64(0)
+def _cells_equal(flat, a, b, wide):
+    return equal64(flat, a, b) if wide else equal32(flat, a, b)
 
 
 @njit(cache=True, nogil=True)
 def _column_masks(padded, opaque, nz):
-    """Per-cell opacity, and per padded (x, y) column words over the box's z range:
-    non-air cells, opaque cells, and cells equal to their +X, +Y and +Z neighbour.
+    """Per padded (x, y) column, words over the box's z range: non-air cells,
+    opaque cells, and cells equal to their +X, +Y and +Z neighbour.
 
-    `padded` rows are a multiple of 8 bytes long (cells beyond z = nz + 1 are
-    ignored), so each row is read as 64-bit words and eight cells are tested
-    at once. The z border cells are kept apart (`pad_lo`: bit 0 opaque, bit 1
-    equal to the first cell; `pad_hi`: opaque) so that a box side may use all
-    64 bits.
+    Each column's cells are compared as one vector (see `padded_shape`). The
+    z border cells are kept apart (`pad_lo`: bit 0 opaque, bit 1 equal to the
+    first cell; `pad_hi`: opaque) so that a box side may use all 64 bits.
     """
     nx, ny, nzp = padded.shape
     flat = padded.ravel()
-    cells = np.empty(flat.size, np.uint8)
-    for i in range(np.uint64(flat.size)):  # unsigned: no negative-index checks
-        cells[i] = opaque[flat[i]]
-    cells3 = cells.reshape(padded.shape)
+    see_through = _see_through_ids(opaque)
+    wide = nz > 32
     words = np.zeros((5, nx, ny), np.uint64)  # non-air, opaque, same as +X, +Y, +Z
-    pad_lo = np.zeros((nx, ny), np.uint8)
-    pad_hi = np.zeros((nx, ny), np.uint8)
+    pad_lo = np.zeros((nx, ny), np.uint64)
+    pad_hi = np.zeros((nx, ny), np.uint64)
     full = (_ONE << np.uint64(nz)) - _ONE if nz < 64 else ~np.uint64(0)
-    n_words = (nz + 2 + 7) // 8
-    row_words = padded.view(np.uint64)
-    opaque_words = cells3.view(np.uint64)
-    last = nzp // 8 - 1
+    sx = ny * nzp
     for x in range(nx):
-        x1 = min(x + 1, nx - 1)
+        step_x = sx if x + 1 < nx else 0  # the last column's X equality is never read
         for y in range(ny):
-            y1 = min(y + 1, ny - 1)
-            n = np.uint64(0)
-            o = np.uint64(0)
-            for k in range(n_words):
-                n |= _place(_nonzero_bytes(row_words[x, y, k]), k)
-                o |= _place((opaque_words[x, y, k] * _GATHER_LOW_BITS) >> np.uint64(56), k)
-            ex = np.uint64(0)
-            ey = np.uint64(0)
-            ez = np.uint64(0)
+            step_y = nzp if y + 1 < ny else 0
+            start = (x * ny + y) * nzp
+            cells = start + 1
+            filled = ~_cells_matching(flat, cells, np.uint8(0), wide) & full
+            clear = np.uint64(0)
+            if filled:
+                for block in see_through:
+                    clear |= _cells_matching(flat, cells, block, wide)
+                clear &= full
+            words[0, x, y] = filled
+            words[1, x, y] = filled & ~clear
             # only a see-through cell can equal a neighbour that does not already hide it
-            if n & ~o & full:
-                for k in range(n_words):
-                    w = row_words[x, y, k]
-                    following = row_words[x, y, k + 1] if k < last else np.uint64(0)
-                    shifted = (w >> np.uint64(8)) | (following << np.uint64(56))
-                    ex |= _place(~_nonzero_bytes(w ^ row_words[x1, y, k]) & _BYTE, k)
-                    ey |= _place(~_nonzero_bytes(w ^ row_words[x, y1, k]) & _BYTE, k)
-                    ez |= _place(~_nonzero_bytes(w ^ shifted) & _BYTE, k)
-            words[0, x, y] = n & full
-            words[1, x, y] = o & full
-            words[2, x, y] = ex & full
-            words[3, x, y] = ey & full
-            words[4, x, y] = ez & full
-            pad_lo[x, y] = cells3[x, y, 0] | (2 if padded[x, y, 1] == padded[x, y, 0] else 0)
-            pad_hi[x, y] = cells3[x, y, nz + 1]
-    return words, pad_lo, pad_hi, cells
+            if clear:
+                words[2, x, y] = _cells_equal(flat, cells, cells + step_x, wide) & full
+                words[3, x, y] = _cells_equal(flat, cells, cells + step_y, wide) & full
+                words[4, x, y] = _cells_equal(flat, cells, cells + 1, wide) & full
+            same_first = np.uint64(2) if flat[cells] == flat[start] else np.uint64(0)
+            pad_lo[x, y] = np.uint64(opaque[flat[start]]) | same_first
+            pad_hi[x, y] = np.uint64(opaque[flat[start + nz + 1]])
+    return words, pad_lo, pad_hi
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -122,30 +121,129 @@ def _hidden_words(face, x, y, words, pad_lo, pad_hi, nz):
         return solid[x, y + 1] | words[3, x, y]
     if face == 3:
         return solid[x, y - 1] | words[3, x, y - 1]
-    top = np.uint64(nz - 1)
     if face == 4:
-        return (solid[x, y] >> _ONE) | (np.uint64(pad_hi[x, y]) << top) | words[4, x, y]
-    lo = np.uint64(pad_lo[x, y])
+        return (solid[x, y] >> _ONE) | (pad_hi[x, y] << np.uint64(nz - 1)) | words[4, x, y]
+    lo = pad_lo[x, y]
     return (solid[x, y] << _ONE) | (lo & _ONE) | (words[4, x, y] << _ONE) | (lo >> _ONE)
 
 
-@njit(cache=True, nogil=True, inline="always")
-def _ao(side1, side2, corner):
-    """3 minus the opaque cells, or 0 when both sides are opaque; branch-free,
-    since AO patterns are too irregular for the branch predictor."""
-    s1 = np.int64(side1)
-    s2 = np.int64(side2)
-    c = np.int64(corner)
-    return 3 - s1 - s2 - c - (s1 & s2 & (1 - c))
+@njit(cache=True, nogil=True)
+def _visible_words(masks, pad_lo, pad_hi, method, nz):
+    """visible[face, x, y]: the bits z of interior column (x, y) whose `face` is
+    emitted, and how many faces that is in all."""
+    nx = masks.shape[1] - 2
+    ny = masks.shape[2] - 2
+    full = (_ONE << np.uint64(nz)) - _ONE if nz < 64 else ~np.uint64(0)
+    visible = np.zeros((6, nx, ny), np.uint64)
+    total = 0
+    for x in range(nx):
+        for y in range(ny):
+            own = masks[0, x + 1, y + 1]
+            if own == 0:
+                continue
+            for face in range(6):
+                if method == NAIVE:
+                    bits = own
+                else:
+                    bits = own & ~_hidden_words(face, x + 1, y + 1, masks, pad_lo, pad_hi, nz) & full
+                visible[face, x, y] = bits
+                total += np.int64(popcount(bits))
+    return visible, total
 
 
 @njit(cache=True, nogil=True)
-def _face_ao(om, op, vm, vp, mm, pm, pp, mp):
-    """The four corner AO values packed 2 bits each, from the opacity of the
-    eight cells around the front cell (o: along U, v: along V; m/p: minus/plus)."""
-    return _ao(om, vm, mm) | (_ao(op, vm, pm) << 2) | (_ao(op, vp, pp) << 4) | (_ao(om, vp, mp) << 6)
+def _transpose(a, size):
+    """Transpose the bit matrix a[row] bit col, size x size (32 or 64), in place."""
+    j = size // 2
+    m = (_ONE << np.uint64(j)) - _ONE
+    m |= m << np.uint64(2 * j) if j == 16 else np.uint64(0)
+    while j:
+        k = 0
+        shift = np.uint64(j)
+        while k < size:
+            t = ((a[k] >> shift) ^ a[k + j]) & m
+            a[k + j] ^= t
+            a[k] ^= t << shift
+            k = ((k | j) + 1) & ~j
+        j //= 2
+        m ^= m << np.uint64(j)
 
 
+@njit(cache=True, nogil=True)
+def _opacity_planes(masks, pad_lo, pad_hi, nz):
+    """Opacity of the padded box as rows with their two outside cells, in the
+    two layouts the faces need: rows[0, x', y'] run along z, rows[1, x', z']
+    along y. A row of n cells is the 128-bit number lo | cells << 1 | hi << (n + 1),
+    stored as its low and high words ([..., 0] and [..., 1]), so that `_window`
+    reads any three neighbouring cells with one funnel shift."""
+    nx2, ny2 = masks.shape[1], masks.shape[2]
+    ny = ny2 - 2
+    rows = np.zeros((2, nx2, max(ny2, nz + 2), 2), np.uint64)
+    size = 32 if max(ny, nz) <= 32 else 64
+    square = np.zeros(64, np.uint64)
+    edge_lo = np.zeros(nz + 2, np.uint64)
+    edge_hi = np.zeros(nz + 2, np.uint64)
+    for x in range(nx2):
+        for y in range(ny2):
+            _store_row(rows[0, x, y], masks[1, x, y], pad_lo[x, y] & _ONE, pad_hi[x, y], nz)
+        square[:] = 0
+        square[:ny] = masks[1, x, 1 : ny + 1]
+        _transpose(square, size)
+        bottom = np.uint64(0)
+        top = np.uint64(0)
+        for y in range(ny):
+            bottom |= (pad_lo[x, y + 1] & _ONE) << np.uint64(y)
+            top |= pad_hi[x, y + 1] << np.uint64(y)
+        _column_cells(edge_lo, masks[1, x, 0], pad_lo[x, 0], pad_hi[x, 0], nz)
+        _column_cells(edge_hi, masks[1, x, ny + 1], pad_lo[x, ny + 1], pad_hi[x, ny + 1], nz)
+        for z in range(nz + 2):
+            cells = bottom if z == 0 else (top if z == nz + 1 else square[z - 1])
+            _store_row(rows[1, x, z], cells, edge_lo[z], edge_hi[z], ny)
+    return rows
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _store_row(out, cells, lo, hi, n):
+    out[0] = lo | (cells << _ONE) | (hi << np.uint64(n + 1) if n < 63 else np.uint64(0))
+    out[1] = (cells >> np.uint64(63)) | (hi << np.uint64(n - 63) if n >= 63 else np.uint64(0))
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _column_cells(out, solid, lo, hi, nz):
+    """out[z'] = opacity of padded cell z' of a column (words over box z plus border bits)."""
+    out[0] = lo & _ONE
+    out[nz + 1] = hi
+    for z in range(nz):
+        out[z + 1] = (solid >> np.uint64(z)) & _ONE
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _window(row, v):
+    """Opacity bits of cells v - 1, v, v + 1 of a row stored by `_store_row`, as (low, high) words."""
+    return shift_pair(row[1], row[0], np.uint64(v)) & _SEVEN
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _row(layer, a, b):
+    return layer[a, b, 0], layer[a, b, 1]
+
+
+def _ao_table():
+    """AO of the four corners (2 bits each) for every 3 x 3 opacity pattern in
+    front of a face: bit 3 r + c is the cell at row u - 1 + r, column v - 1 + c."""
+
+    def ao(side1, side2, corner):
+        return 0 if side1 and side2 else 3 - side1 - side2 - corner
+
+    table = np.zeros(512, np.int64)
+    for index in range(512):
+        b = [(index >> i) & 1 for i in range(9)]
+        corners = (ao(b[1], b[3], b[0]), ao(b[7], b[3], b[6]), ao(b[7], b[5], b[8]), ao(b[1], b[5], b[2]))
+        table[index] = sum(a << (2 * i) for i, a in enumerate(corners))
+    return table
+
+
+_AO = _ao_table()
 _ROUNDED_MEAN = np.array([0, 1 << 17, 1 << 16, 43691, 1 << 15], np.int64)
 
 
@@ -159,55 +257,38 @@ def _corner_light(front, side1, side2, corner, open1, open2, open_corner):
     (exact for these small sums): a division per corner would cost more than
     the rest of the face.
     """
-    o1 = np.int64(open1)
-    o2 = np.int64(open2)
-    oc = np.int64(open_corner) & (o1 | o2)
-    total = front + o1 * side1 + o2 * side2 + oc * corner
-    count = 1 + o1 + o2 + oc
+    oc = open_corner & (open1 | open2)
+    total = front + open1 * side1 + open2 * side2 + oc * corner
+    count = 1 + open1 + open2 + oc
     return ((2 * total + count) * _ROUNDED_MEAN[count]) >> 18
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _face_light(f, um, up, vm, vp, mm, pm, pp, mp, ao_solid):
-    """Sun and block light of the four corners, 16 bits each, from the packed
-    light bytes (sun << 4 | block) of the front cell and its eight neighbours."""
-    om, op, sm, sp, omm, opm, opp, omp = ao_solid
-    light = 0
-    for shift in (0, 4):  # block light (low nibble) ends up above sun (high nibble)
-        a, b, c, d = (f >> shift) & 15, (um >> shift) & 15, (up >> shift) & 15, (vm >> shift) & 15
-        e, g, h, i = (vp >> shift) & 15, (mm >> shift) & 15, (pm >> shift) & 15, (pp >> shift) & 15
-        j = (mp >> shift) & 15
-        c0 = _corner_light(a, b, d, g, 1 - om, 1 - sm, 1 - omm)
-        c1 = _corner_light(a, c, d, h, 1 - op, 1 - sm, 1 - opm)
-        c2 = _corner_light(a, c, e, i, 1 - op, 1 - sp, 1 - opp)
-        c3 = _corner_light(a, b, e, j, 1 - om, 1 - sp, 1 - omp)
-        light = (light << 16) | c0 | (c1 << 4) | (c2 << 8) | (c3 << 12)
-    return light
+def _open(pattern, i):
+    return np.int64(~(pattern >> np.uint64(i)) & _ONE)
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _popcount(w):
-    w = w - ((w >> np.uint64(1)) & np.uint64(0x5555555555555555))
-    w = (w & np.uint64(0x3333333333333333)) + ((w >> np.uint64(2)) & np.uint64(0x3333333333333333))
-    w = (w + (w >> np.uint64(4))) & np.uint64(0x0F0F0F0F0F0F0F0F)
-    return (w * np.uint64(0x0101010101010101)) >> np.uint64(56)
-
-
-@njit(cache=True, nogil=True)
-def _visible_words(face, words, pad_lo, pad_hi, method, nz):
-    """Per interior column (x, y), the bits z whose `face` is emitted."""
-    nx = words.shape[1] - 2
-    ny = words.shape[2] - 2
-    full = (_ONE << np.uint64(nz)) - _ONE if nz < 64 else ~np.uint64(0)
-    out = np.zeros((nx, ny), np.uint64)
-    for x in range(nx):
-        for y in range(ny):
-            own = words[0, x + 1, y + 1]
-            if method == NAIVE or own == 0:
-                out[x, y] = own
-            else:
-                out[x, y] = own & ~_hidden_words(face, x + 1, y + 1, words, pad_lo, pad_hi, nz) & full
-    return out
+def _face_light(lflat, f, du, dv, pattern):
+    """Sun and block light of the four corners, 16 bits each, from the packed
+    light bytes (sun << 4 | block) of the front cell `f` and its eight
+    neighbours; `pattern` is their opacity as indexed for `_AO`."""
+    o0, o1, o2, o3 = _open(pattern, 0), _open(pattern, 1), _open(pattern, 2), _open(pattern, 3)
+    o5, o6, o7, o8 = _open(pattern, 5), _open(pattern, 6), _open(pattern, 7), _open(pattern, 8)
+    l0, l1, l2 = np.int64(lflat[f - du - dv]), np.int64(lflat[f - du]), np.int64(lflat[f - du + dv])
+    l3, l4, l5 = np.int64(lflat[f - dv]), np.int64(lflat[f]), np.int64(lflat[f + dv])
+    l6, l7, l8 = np.int64(lflat[f + du - dv]), np.int64(lflat[f + du]), np.int64(lflat[f + du + dv])
+    light = 0
+    for shift in (0, 4):  # block light (low nibble) ends up above sun (high nibble)
+        a = (l4 >> shift) & 15
+        v0, v1, v2, v3 = (l0 >> shift) & 15, (l1 >> shift) & 15, (l2 >> shift) & 15, (l3 >> shift) & 15
+        v5, v6, v7, v8 = (l5 >> shift) & 15, (l6 >> shift) & 15, (l7 >> shift) & 15, (l8 >> shift) & 15
+        c0 = _corner_light(a, v1, v3, v0, o1, o3, o0)
+        c1 = _corner_light(a, v7, v3, v6, o7, o3, o6)
+        c2 = _corner_light(a, v7, v5, v8, o7, o5, o8)
+        c3 = _corner_light(a, v1, v5, v2, o1, o5, o2)
+        light = (light << 16) | c0 | (c1 << 4) | (c2 << 8) | (c3 << 12)
+    return light
 
 
 @njit(cache=True, nogil=True)
@@ -223,45 +304,39 @@ def mesh_padded(padded, light, nz, opaque, method, with_light):
     and bits v (X faces: x, y, z; Y faces: y, x, z; Z faces: z, x, y), and
     keys are computed one slice at a time into a small reused grid.
     """
-    nx2, ny2, nzp = padded.shape
-    nx, ny = nx2 - 2, ny2 - 2
-    masks, pad_lo, pad_hi, cells = _column_masks(padded, opaque, nz)
-    sx, sy = ny2 * nzp, nzp
-    flat = padded.ravel()
-    lflat = light.ravel()
-    words = np.zeros((6, nx, ny), np.uint64)
-    total = 0
-    for face in range(6):
-        words[face] = _visible_words(face, masks, pad_lo, pad_hi, method, nz)
-        for x in range(nx):
-            for y in range(ny):
-                total += _popcount(words[face, x, y])
+    nx, ny = padded.shape[0] - 2, padded.shape[1] - 2
+    masks, pad_lo, pad_hi = _column_masks(padded, opaque, nz)
+    visible, total = _visible_words(masks, pad_lo, pad_hi, method, nz)
+    opacity = _opacity_planes(masks, pad_lo, pad_hi, nz)
     out = np.empty((total, LIGHT_COLUMNS if with_light else BASE_COLUMNS), np.int16)
     size = max(nx, ny, nz)
     rows = np.zeros((size, size), np.uint64)
-    keys = np.empty((size, size), np.int64)
+    keys = np.empty((size + 1, size), np.int64)
     same = np.zeros((2, size), np.uint64)
+    flat = padded.ravel()
+    lflat = light.ravel()
     count = 0
     for face in range(6):
-        _slice_rows(words[face], face, rows)
+        _slice_rows(visible[face], face, rows)
         ns = (nx, ny, nz)[face // 2]
         for s in range(ns):
-            if _any(rows[s]):
-                _slice_keys(rows[s], s, face, flat, cells, lflat, with_light, sx, sy, keys, same)
+            if _occupied(rows[s]):
+                _slice_keys(rows[s], s, face, padded.shape, flat, opacity, lflat, with_light, keys, same)
                 count = _emit_quads(rows[s], keys, same, s, face, method == GREEDY, out, count)
     cells_filled = 0
     for x in range(1, nx + 1):
         for y in range(1, ny + 1):
-            cells_filled += _popcount(masks[0, x, y])
+            cells_filled += np.int64(popcount(masks[0, x, y]))
     return out[:count], total, cells_filled
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _any(words):
-    for w in words:
-        if w:
-            return True
-    return False
+def _occupied(words):
+    """Bit i set where words[i] is not zero."""
+    bits = np.uint64(0)
+    for i in range(words.size):
+        bits |= np.uint64(words[i] != 0) << np.uint64(i)
+    return bits
 
 
 @njit(cache=True, nogil=True)
@@ -285,66 +360,58 @@ def _slice_rows(words, face, rows):
 
 
 @njit(cache=True, nogil=True)
-def _slice_keys(rows, s, face, flat, solid, lflat, with_light, sx, sy, keys, same):
-    """keys[u, v] for every set bit of one slice (block, AO and optionally light),
-    and the same-key words for the greedy scan: same[0, u] bit v where face
-    (u, v) matches (u, v - 1), same[1, u] bit v where it matches (u - 1, v)."""
+def _slice_keys(rows, s, face, shape, flat, opacity, lflat, with_light, keys, same):
+    """keys[u + 1, v] for every set bit of one slice (block, AO and optionally
+    light), and the same-key words for the greedy scan: same[0, u] bit v where
+    face (u, v) matches (u, v - 1), same[1, u] bit v where it matches (u - 1, v).
+    Rows without set bits are left alone: the scan never reads them."""
+    sx, sy = shape[1] * shape[2], shape[2]
     axis = face // 2
-    normal = (sx, -sx, sy, -sy, 1, -1)[face]
-    du = np.uint64(sy if axis == 0 else sx)
-    dv = np.uint64(sy if axis == 2 else 1)
-    for u in range(rows.shape[0]):
-        w = rows[u]
+    front = s + 1 + (1 if face % 2 == 0 else -1)  # padded index of the layer in front
+    du = sy if axis == 0 else sx
+    dv = sy if axis == 2 else 1
+    layer = opacity[1 if axis == 2 else 0]
+    occupied = _occupied(rows)
+    while occupied:
+        u = np.int64(trailing_zeros(occupied))
+        occupied &= occupied - _ONE
+        if axis == 0:
+            start = (s + 1) * sx + (u + 1) * sy + 1
+            r0, r1, r2 = _row(layer, front, u), _row(layer, front, u + 1), _row(layer, front, u + 2)
+        else:
+            start = (u + 1) * sx + ((s + 1) * sy + 1 if axis == 1 else sy + s + 1)
+            r0, r1, r2 = _row(layer, u, front), _row(layer, u + 1, front), _row(layer, u + 2, front)
         above = rows[u - 1] if u > 0 else np.uint64(0)
-        along = np.uint64(0)
-        across = np.uint64(0)
-        previous_v = -2
-        previous_key = np.int64(-1)
-        while w:
-            v = np.int64(trailing_zeros(w))
-            w &= w - _ONE
-            if axis == 0:
-                c = (s + 1) * sx + (u + 1) * sy + v + 1
-            elif axis == 1:
-                c = (u + 1) * sx + (s + 1) * sy + v + 1
-            else:
-                c = (u + 1) * sx + (v + 1) * sy + s + 1
-            f = np.uint64(c + normal)
-            solid8 = (
-                solid[f - du],
-                solid[f + du],
-                solid[f - dv],
-                solid[f + dv],
-                solid[f - du - dv],
-                solid[f + du - dv],
-                solid[f + du + dv],
-                solid[f - du + dv],
-            )
-            key = np.int64(flat[c]) | (np.int64(_face_ao(*solid8)) << 8)
-            if with_light:
-                light = _face_light(
-                    np.int64(lflat[f]),
-                    np.int64(lflat[f - du]),
-                    np.int64(lflat[f + du]),
-                    np.int64(lflat[f - dv]),
-                    np.int64(lflat[f + dv]),
-                    np.int64(lflat[f - du - dv]),
-                    np.int64(lflat[f + du - dv]),
-                    np.int64(lflat[f + du + dv]),
-                    np.int64(lflat[f - du + dv]),
-                    solid8,
-                )
-                key |= light << 16
-            keys[u, v] = key
-            bit = _ONE << np.uint64(v)
-            if previous_v == v - 1 and previous_key == key:
-                along |= bit
-            if above & bit and keys[u - 1, v] == key:
-                across |= bit
-            previous_v = v
-            previous_key = key
-        same[0, u] = along
-        same[1, u] = across
+        if with_light:
+            _row_keys(rows[u], above, u, start, du, dv, (sx, -sx, sy, -sy, 1, -1)[face], r0, r1, r2, flat, lflat, True, keys, same)
+        else:
+            _row_keys(rows[u], above, u, start, du, dv, 0, r0, r1, r2, flat, lflat, False, keys, same)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _row_keys(w, above, u, start, du, dv, normal, r0, r1, r2, flat, lflat, with_light, keys, same):
+    """`_slice_keys` for one row; `with_light` is a constant at each call, so
+    the loop is compiled without the light code where none is meshed."""
+    along = np.uint64(0)
+    across = np.uint64(0)
+    previous_v = -2
+    previous_key = np.int64(-1)
+    while w:
+        v = np.int64(trailing_zeros(w))
+        w &= w - _ONE
+        pattern = _window(r0, v) | (_window(r1, v) << np.uint64(3)) | (_window(r2, v) << np.uint64(6))
+        c = start + v * dv
+        key = np.int64(flat[c]) | (_AO[pattern] << 8)
+        if with_light:
+            key |= _face_light(lflat, c + normal, du, dv, pattern) << 16
+        keys[u + 1, v] = key
+        bit = _ONE << np.uint64(v)
+        along |= bit & -np.uint64((previous_v == v - 1) & (previous_key == key))
+        across |= bit & above & -np.uint64(keys[u, v] == key)
+        previous_v = v
+        previous_key = key
+    same[0, u] = along
+    same[1, u] = across
 
 
 @njit(cache=True, nogil=True)
@@ -358,21 +425,25 @@ def _emit_quads(rows, keys, same, s, face, merge, out, count):
     """
     nu = rows.shape[0]
     axis = face // 2
-    for u in range(nu):
-        while rows[u]:
-            v0 = np.int64(trailing_zeros(rows[u]))
+    occupied = _occupied(rows)
+    while occupied:
+        u = np.int64(trailing_zeros(occupied))
+        occupied &= occupied - _ONE
+        left = rows[u]  # rows after u are consumed in place as runs extend into them
+        while left:
+            v0 = np.int64(trailing_zeros(left))
             width = 1
             if merge:
-                joins = (rows[u] & same[0, u]) >> np.uint64(v0 + 1) if v0 < 63 else np.uint64(0)
+                joins = (left & same[0, u]) >> np.uint64(v0 + 1) if v0 < 63 else np.uint64(0)
                 width += np.int64(trailing_zeros(~joins))  # joins' top bit is clear, so ~joins != 0
             run = (((_ONE << np.uint64(width)) - _ONE) if width < 64 else ~np.uint64(0)) << np.uint64(v0)
+            left &= ~run
             u1 = u + 1
             if merge:
                 while u1 < nu and (rows[u1] & same[1, u1] & run) == run:
+                    rows[u1] &= ~run
                     u1 += 1
-            for uu in range(u, u1):
-                rows[uu] &= ~run
-            _write_quad(out, count, axis, face, s, u, v0, u1 - u, width, keys[u, v0])
+            _write_quad(out, count, axis, face, s, u, v0, u1 - u, width, keys[u + 1, v0])
             count += 1
     return count
 

@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from voxedit.blocks import OPAQUE, block_count
-from voxedit.kernels.meshing import CULLED, GREEDY, NAIVE, mesh_padded, padded_shape
+from voxedit.kernels.meshing import CULLED, GREEDY, NAIVE, mesh_padded, pad_box
 
 MAX_SIDE = 64
 METHODS = {"naive": NAIVE, "culled": CULLED, "greedy": GREEDY}
@@ -67,16 +67,22 @@ def mesh_voxels(voxels: np.ndarray, method: str = "greedy") -> np.ndarray:
         faces merged into rectangles of equal block and AO).
     """
     code = method_code(method)
-    voxels = validate_voxels(voxels)
-    nx, ny, nz = voxels.shape
-    padded = np.zeros(padded_shape(voxels.shape), np.uint8)
-    padded[1 : nx + 1, 1 : ny + 1, 1 : nz + 1] = voxels
-    rows, _, _ = mesh_padded(padded, _NO_LIGHT, nz, OPAQUE, code, False)
+    voxels = _check_array(voxels, MAX_SIDE)
+    if voxels.dtype != np.uint8:
+        voxels = _check_ids(voxels)
+    padded, largest = pad_box(voxels)
+    if largest >= block_count():
+        raise ValueError(f"voxels hold unknown block ids (up to {largest})")
+    rows, _, _ = mesh_padded(padded, _NO_LIGHT, voxels.shape[2], OPAQUE, code, False)
     return as_quads(rows)
 
 
 def validate_voxels(voxels: np.ndarray, max_side: int = MAX_SIDE) -> np.ndarray:
     """`voxels` as uint8 after checking dtype, shape and block ids; ValueError otherwise."""
+    return _check_ids(_check_array(voxels, max_side))
+
+
+def _check_array(voxels, max_side: int) -> np.ndarray:
     if not isinstance(voxels, np.ndarray):
         raise ValueError(f"voxels must be a numpy array, got {type(voxels).__name__}")
     if voxels.ndim != 3:
@@ -85,6 +91,10 @@ def validate_voxels(voxels: np.ndarray, max_side: int = MAX_SIDE) -> np.ndarray:
         raise ValueError(f"voxels must hold integer block ids, got dtype {voxels.dtype}")
     if max(voxels.shape) > max_side:
         raise ValueError(f"each side must be at most {max_side}, got shape {voxels.shape}")
+    return voxels
+
+
+def _check_ids(voxels: np.ndarray) -> np.ndarray:
     if voxels.size and (voxels.min() < 0 or voxels.max() >= block_count()):
         raise ValueError(f"voxels hold unknown block ids (range {voxels.min()}..{voxels.max()})")
     return voxels.astype(np.uint8, copy=False)

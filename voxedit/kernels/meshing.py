@@ -44,6 +44,25 @@ def padded_shape(shape):
 
 
 @njit(cache=True, nogil=True)
+def pad_box(voxels):
+    """`voxels` (uint8, indexed [x, y, z]) inside a border of air, laid out by
+    `padded_shape`, and the largest id it holds (so callers validate ids
+    without another pass over the box)."""
+    nx, ny, nz = voxels.shape
+    padded = np.zeros((nx + 2, ny + 2, 40 if nz <= 32 else 72), np.uint8)
+    target = padded.reshape(-1)
+    largest = np.uint8(0)
+    for x in range(nx):
+        for y in range(ny):
+            start = np.uint64(((x + 1) * (ny + 2) + y + 1) * padded.shape[2] + 1)
+            for z in range(np.uint64(nz)):  # unsigned: no negative-index checks, so this vectorises
+                block = voxels[x, y, z]
+                target[start + z] = block
+                largest = max(largest, block)
+    return padded, largest
+
+
+@njit(cache=True, nogil=True)
 def _see_through_ids(opaque):
     """The ids other than air that are not opaque (see `voxedit.blocks.OPAQUE`)."""
     ids = np.empty(opaque.size, np.uint8)
@@ -269,14 +288,29 @@ def _open(pattern, i):
 
 
 @njit(cache=True, nogil=True, inline="always")
+def _uniform_light(lflat, f, du, dv, pattern, front):
+    """Whether every open cell around the front cell has its light, so that
+    all corners do too: true for most faces in open air and in the dark."""
+    differ = np.int64(0)
+    for i, c in enumerate((f - du - dv, f - du, f - du + dv, f - dv, f + dv, f + du - dv, f + du, f + du + dv)):
+        bit = i if i < 4 else i + 1  # pattern bit 4 is the front cell itself
+        differ |= (np.int64(lflat[c]) ^ front) & -_open(pattern, bit)
+    return differ == 0
+
+
+@njit(cache=True, nogil=True, inline="always")
 def _face_light(lflat, f, du, dv, pattern):
     """Sun and block light of the four corners, 16 bits each, from the packed
     light bytes (sun << 4 | block) of the front cell `f` and its eight
     neighbours; `pattern` is their opacity as indexed for `_AO`."""
+    l4 = np.int64(lflat[f])
+    if _uniform_light(lflat, f, du, dv, pattern, l4):
+        sun, block = l4 >> 4, l4 & 15
+        return sun * 0x1111 | (block * 0x1111) << 16
     o0, o1, o2, o3 = _open(pattern, 0), _open(pattern, 1), _open(pattern, 2), _open(pattern, 3)
     o5, o6, o7, o8 = _open(pattern, 5), _open(pattern, 6), _open(pattern, 7), _open(pattern, 8)
     l0, l1, l2 = np.int64(lflat[f - du - dv]), np.int64(lflat[f - du]), np.int64(lflat[f - du + dv])
-    l3, l4, l5 = np.int64(lflat[f - dv]), np.int64(lflat[f]), np.int64(lflat[f + dv])
+    l3, l5 = np.int64(lflat[f - dv]), np.int64(lflat[f + dv])
     l6, l7, l8 = np.int64(lflat[f + du - dv]), np.int64(lflat[f + du]), np.int64(lflat[f + du + dv])
     light = 0
     for shift in (0, 4):  # block light (low nibble) ends up above sun (high nibble)
@@ -311,18 +345,18 @@ def mesh_padded(padded, light, nz, opaque, method, with_light):
     out = np.empty((total, LIGHT_COLUMNS if with_light else BASE_COLUMNS), np.int16)
     size = max(nx, ny, nz)
     rows = np.zeros((size, size), np.uint64)
+    occupied = np.zeros(size, np.uint64)
     keys = np.empty((size + 1, size), np.int64)
     same = np.zeros((2, size), np.uint64)
     flat = padded.ravel()
     lflat = light.ravel()
     count = 0
     for face in range(6):
-        _slice_rows(visible[face], face, rows)
-        ns = (nx, ny, nz)[face // 2]
-        for s in range(ns):
-            if _occupied(rows[s]):
-                _slice_keys(rows[s], s, face, padded.shape, flat, opacity, lflat, with_light, keys, same)
-                count = _emit_quads(rows[s], keys, same, s, face, method == GREEDY, out, count)
+        _slice_rows(visible[face], face, rows, occupied)
+        for s in range((nx, ny, nz)[face // 2]):
+            if occupied[s]:
+                _slice_keys(rows[s], occupied[s], s, face, padded.shape, flat, opacity, lflat, with_light, keys, same)
+                count = _emit_quads(rows[s], occupied[s], keys, same, s, face, method == GREEDY, out, count)
     cells_filled = 0
     for x in range(1, nx + 1):
         for y in range(1, ny + 1):
@@ -330,37 +364,35 @@ def mesh_padded(padded, light, nz, opaque, method, with_light):
     return out[:count], total, cells_filled
 
 
-@njit(cache=True, nogil=True, inline="always")
-def _occupied(words):
-    """Bit i set where words[i] is not zero."""
-    bits = np.uint64(0)
-    for i in range(words.size):
-        bits |= np.uint64(words[i] != 0) << np.uint64(i)
-    return bits
-
-
 @njit(cache=True, nogil=True)
-def _slice_rows(words, face, rows):
-    """Fill rows[s, u] with the visible bits v of `face` (see `mesh_padded` for the axes)."""
+def _slice_rows(words, face, rows, occupied):
+    """Fill rows[s, u] with the visible bits v of `face` (see `mesh_padded` for
+    the axes), and occupied[s] with bit u set where rows[s, u] has any."""
     nx, ny = words.shape
     rows[:] = 0
+    occupied[:] = 0
     axis = face // 2
     for x in range(nx):
         for y in range(ny):
             w = words[x, y]
+            if w == 0:
+                continue
             if axis == 0:
                 rows[x, y] = w
+                occupied[x] |= _ONE << np.uint64(y)
             elif axis == 1:
                 rows[y, x] = w
+                occupied[y] |= _ONE << np.uint64(x)
             else:
                 while w:
                     z = np.int64(trailing_zeros(w))
                     w &= w - _ONE
                     rows[z, x] |= _ONE << np.uint64(y)
+                    occupied[z] |= _ONE << np.uint64(x)
 
 
 @njit(cache=True, nogil=True)
-def _slice_keys(rows, s, face, shape, flat, opacity, lflat, with_light, keys, same):
+def _slice_keys(rows, occupied, s, face, shape, flat, opacity, lflat, with_light, keys, same):
     """keys[u + 1, v] for every set bit of one slice (block, AO and optionally
     light), and the same-key words for the greedy scan: same[0, u] bit v where
     face (u, v) matches (u, v - 1), same[1, u] bit v where it matches (u - 1, v).
@@ -371,7 +403,6 @@ def _slice_keys(rows, s, face, shape, flat, opacity, lflat, with_light, keys, sa
     du = sy if axis == 0 else sx
     dv = sy if axis == 2 else 1
     layer = opacity[1 if axis == 2 else 0]
-    occupied = _occupied(rows)
     while occupied:
         u = np.int64(trailing_zeros(occupied))
         occupied &= occupied - _ONE
@@ -415,7 +446,7 @@ def _row_keys(w, above, u, start, du, dv, normal, r0, r1, r2, flat, lflat, with_
 
 
 @njit(cache=True, nogil=True)
-def _emit_quads(rows, keys, same, s, face, merge, out, count):
+def _emit_quads(rows, occupied, keys, same, s, face, merge, out, count):
     """Classic greedy scan of one slice over its set bits: lowest v first, the
     widest run along v, then extended along u while the whole run matches.
 
@@ -425,7 +456,6 @@ def _emit_quads(rows, keys, same, s, face, merge, out, count):
     """
     nu = rows.shape[0]
     axis = face // 2
-    occupied = _occupied(rows)
     while occupied:
         u = np.int64(trailing_zeros(occupied))
         occupied &= occupied - _ONE

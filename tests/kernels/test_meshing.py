@@ -8,7 +8,8 @@ from hypothesis.extra.numpy import arrays
 
 from voxedit.blocks import OPAQUE, block_id
 from voxedit.kernels.mesh_reference import greedy_reference, visible_faces
-from voxedit.meshing import QUAD_DTYPE, mesh_voxels
+from voxedit.kernels.meshing import GREEDY, mesh_padded, padded_shape
+from voxedit.meshing import QUAD_DTYPE, as_quads, mesh_voxels
 
 STONE, DIRT, WATER, LEAVES, GLASS = (block_id(n) for n in ("stone", "dirt", "water", "leaves", "glass"))
 AXES = ((1, 2), (1, 2), (0, 2), (0, 2), (0, 1), (0, 1))
@@ -143,3 +144,38 @@ def test_input_is_not_modified():
     before = voxels.copy()
     mesh_voxels(voxels)
     np.testing.assert_array_equal(voxels, before)
+
+
+def long_boxes(border=0):
+    """Boxes with one side past 32 (up to 64), where the kernel reads 64-byte
+    rows and 64-bit transposes, on any of the three axes; `border` adds that
+    many cells to each side."""
+    long_side = st.sampled_from([32, 33, 63, 64])
+    blocks = np.array([0, 0, STONE, DIRT, WATER, LEAVES], np.uint8)
+    shapes = st.tuples(st.integers(0, 2), long_side, st.integers(1, 2), st.integers(1, 2)).map(
+        lambda t: tuple(int(n) + 2 * border for n in np.roll([t[1], t[2], t[3]], t[0]))
+    )
+    # dense random cells: hypothesis' own arrays fill large boxes with one value
+    return st.tuples(shapes, st.integers(0, 2**32)).map(lambda t: np.random.default_rng(t[1]).choice(blocks, t[0]))
+
+
+@given(long_boxes())
+def test_long_boxes_match_reference(voxels):
+    assert unit_faces(mesh_voxels(voxels, "culled")) == visible_faces(voxels, OPAQUE, "culled")
+    assert as_tuples(mesh_voxels(voxels, "greedy")) == sorted(greedy_reference(voxels, OPAQUE))
+
+
+@given(long_boxes(border=1))
+def test_border_cells_cull_and_shade_the_box(box):
+    """The kernel's border (a world chunk's neighbours) hides faces and darkens
+    AO exactly as cells inside the box would."""
+    inner = tuple(n - 2 for n in box.shape)
+    padded = np.zeros(padded_shape(inner), np.uint8)
+    padded[:, :, : box.shape[2]] = box
+    rows, _, _ = mesh_padded(padded, np.zeros((1, 1, 1), np.uint8), inner[2], OPAQUE, GREEDY, False)
+    expected = {
+        (x - 1, y - 1, z - 1, face): key
+        for (x, y, z, face), key in visible_faces(box, OPAQUE, "culled").items()
+        if all(1 <= p <= n for p, n in zip((x, y, z), inner))
+    }
+    assert unit_faces(as_quads(rows)) == expected

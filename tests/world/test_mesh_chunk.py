@@ -1,7 +1,8 @@
 import numpy as np
 import pytest
 
-from voxedit.blocks import block_id
+from voxedit.blocks import OPAQUE, block_id
+from voxedit.kernels.mesh_reference import face_light
 from voxedit.meshing import LIT_QUAD_DTYPE, mesh_voxels
 from voxedit.world import World
 
@@ -70,3 +71,27 @@ def test_mesh_chunk_of_empty_chunk_is_empty_and_bad_y_raises():
         world.mesh_chunk(0, 8, 0)
     with pytest.raises(ValueError):
         world.mesh_chunk(0, 0, 0, "fancy")
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_corner_light_matches_reference(seed):
+    """Every face of every merged quad carries the smooth light the reference
+    computes for it, in caves, under leaves, in water and next to torches."""
+    world = World()
+    rng = np.random.default_rng(seed)
+    names = ["air"] * 6 + ["stone", "dirt", "leaves", "water", "torch", "glowstone"]
+    ids = np.array([block_id(n) for n in names], np.uint8)
+    world.set_region((20, 20, 20), rng.choice(ids, size=(24, 24, 24)))
+    blocks, light = world.padded_chunk(0, 0, 0)
+    checked = 0
+    for q in world.mesh_chunk(0, 0, 0):
+        ua, va = AXES[q["face"]]
+        for i in range(q["du"]):
+            for j in range(q["dv"]):
+                p = [int(q["x"]) + 1, int(q["y"]) + 1, int(q["z"]) + 1]
+                p[ua] += i
+                p[va] += j
+                sun, block = face_light(blocks, light, OPAQUE, tuple(p), int(q["face"]))
+                assert (tuple(q["sun"]), tuple(q["blocklight"])) == (sun, block)
+                checked += 1
+    assert checked > 1000

@@ -84,3 +84,26 @@ def _scan_slice(grid, nu, nv, axis, ua, va, s, face):
             p = [0, 0, 0]
             p[axis], p[ua], p[va] = s, u, v
             yield (*p, face, u1 - u, v1 - v, key[0], key[1])
+
+
+def face_light(padded, light, opaque, cell, face):
+    """(sun, block light) of the four corners of one face of `cell` (padded
+    coordinates), as `World.mesh_chunk` defines them: the rounded mean of the
+    open cells around each corner in front of the face, the diagonal only
+    when one of the two sides is open. `light` holds sun << 4 | block light."""
+    axis, sign, ua, va = FACE_AXES[face]
+    front = np.array(cell) + _offset(axis, sign)
+
+    def at(*steps):
+        p = tuple(front + sum((_offset(a, s) for a, s in steps), np.zeros(3, int)))
+        return int(light[p]), not opaque[padded[p]]
+
+    sun, block = [], []
+    for su, sv in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
+        side1, side2, corner = at((ua, su)), at((va, sv)), at((ua, su), (va, sv))
+        seen = [at()[0]] + [value for value, is_open in (side1, side2) if is_open]
+        if corner[1] and (side1[1] or side2[1]):
+            seen.append(corner[0])
+        for out, values in ((sun, [v >> 4 for v in seen]), (block, [v & 15 for v in seen])):
+            out.append((2 * sum(values) + len(values)) // (2 * len(values)))
+    return tuple(sun), tuple(block)

@@ -200,8 +200,6 @@ def _opacity_planes(masks, pad_lo, pad_hi, nz):
     rows = np.zeros((2, nx2, max(ny2, nz + 2), 2), np.uint64)
     size = 32 if max(ny, nz) <= 32 else 64
     square = np.zeros(64, np.uint64)
-    edge_lo = np.zeros(nz + 2, np.uint64)
-    edge_hi = np.zeros(nz + 2, np.uint64)
     for x in range(nx2):
         for y in range(ny2):
             _store_row(rows[0, x, y], masks[1, x, y], pad_lo[x, y] & _ONE, pad_hi[x, y], nz)
@@ -213,11 +211,12 @@ def _opacity_planes(masks, pad_lo, pad_hi, nz):
         for y in range(ny):
             bottom |= (pad_lo[x, y + 1] & _ONE) << np.uint64(y)
             top |= pad_hi[x, y + 1] << np.uint64(y)
-        _column_cells(edge_lo, masks[1, x, 0], pad_lo[x, 0], pad_hi[x, 0], nz)
-        _column_cells(edge_hi, masks[1, x, ny + 1], pad_lo[x, ny + 1], pad_hi[x, ny + 1], nz)
-        for z in range(nz + 2):
-            cells = bottom if z == 0 else (top if z == nz + 1 else square[z - 1])
-            _store_row(rows[1, x, z], cells, edge_lo[z], edge_hi[z], ny)
+        first, last = masks[1, x, 0], masks[1, x, ny + 1]  # the columns at y' = 0 and ny + 1
+        _store_row(rows[1, x, 0], bottom, pad_lo[x, 0] & _ONE, pad_lo[x, ny + 1] & _ONE, ny)
+        for z in range(nz):
+            shift = np.uint64(z)
+            _store_row(rows[1, x, z + 1], square[z], (first >> shift) & _ONE, (last >> shift) & _ONE, ny)
+        _store_row(rows[1, x, nz + 1], top, pad_hi[x, 0], pad_hi[x, ny + 1], ny)
     return rows
 
 
@@ -225,15 +224,6 @@ def _opacity_planes(masks, pad_lo, pad_hi, nz):
 def _store_row(out, cells, lo, hi, n):
     out[0] = lo | (cells << _ONE) | (hi << np.uint64(n + 1) if n < 63 else np.uint64(0))
     out[1] = (cells >> np.uint64(63)) | (hi << np.uint64(n - 63) if n >= 63 else np.uint64(0))
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _column_cells(out, solid, lo, hi, nz):
-    """out[z'] = opacity of padded cell z' of a column (words over box z plus border bits)."""
-    out[0] = lo & _ONE
-    out[nz + 1] = hi
-    for z in range(nz):
-        out[z + 1] = (solid >> np.uint64(z)) & _ONE
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -341,8 +331,14 @@ def mesh_padded(padded, light, nz, opaque, method, with_light):
     nx, ny = padded.shape[0] - 2, padded.shape[1] - 2
     masks, pad_lo, pad_hi = _column_masks(padded, opaque, nz)
     visible, total = _visible_words(masks, pad_lo, pad_hi, method, nz)
-    opacity = _opacity_planes(masks, pad_lo, pad_hi, nz)
+    cells_filled = 0
+    for x in range(1, nx + 1):
+        for y in range(1, ny + 1):
+            cells_filled += np.int64(popcount(masks[0, x, y]))
     out = np.empty((total, LIGHT_COLUMNS if with_light else BASE_COLUMNS), np.int16)
+    if total == 0:  # air, or solid everywhere it could show
+        return out, total, cells_filled
+    opacity = _opacity_planes(masks, pad_lo, pad_hi, nz)
     size = max(nx, ny, nz)
     rows = np.zeros((size, size), np.uint64)
     occupied = np.zeros(size, np.uint64)
@@ -357,10 +353,6 @@ def mesh_padded(padded, light, nz, opaque, method, with_light):
             if occupied[s]:
                 _slice_keys(rows[s], occupied[s], s, face, padded.shape, flat, opacity, lflat, with_light, keys, same)
                 count = _emit_quads(rows[s], occupied[s], keys, same, s, face, method == GREEDY, out, count)
-    cells_filled = 0
-    for x in range(1, nx + 1):
-        for y in range(1, ny + 1):
-            cells_filled += np.int64(popcount(masks[0, x, y]))
     return out[:count], total, cells_filled
 
 

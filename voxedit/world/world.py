@@ -384,21 +384,20 @@ class World:
     def padded_chunk(self, cx: int, cy: int, cz: int) -> tuple[np.ndarray, np.ndarray]:
         """Blocks and light of a chunk plus its one-cell border, laid out by
         `padded_shape` (the chunk at [1, 33) on each axis)."""
-        block_slots, light_slots = np.empty(27, np.int64), np.empty(27, np.int64)
-        block_values, light_values = np.empty(27, np.uint8), np.empty(27, np.uint8)
-        for i, (dx, dy, dz) in enumerate(_NEIGHBOUR_OFFSETS):
+        get = self._chunks.get
+        layers = []  # block slot, block value, light slot, light value of each neighbour
+        for dx, dy, dz in _NEIGHBOUR_OFFSETS:
             y = cy + dy
-            chunk = self._chunks.get((cx + dx, y, cz + dz)) if 0 <= y < CHUNKS_HIGH else None
+            chunk = get((cx + dx, y, cz + dz)) if 0 <= y < CHUNKS_HIGH else None
             if chunk is None:
-                block_slots[i] = light_slots[i] = -1
-                block_values[i] = 0
-                light_values[i] = DARK if y < 0 else SKY_LIGHT
+                layers += (-1, 0, -1, DARK if y < 0 else SKY_LIGHT)
             else:
-                block_slots[i], block_values[i] = chunk.blocks.slot, chunk.blocks.value
-                light_slots[i], light_values[i] = chunk.light.slot, chunk.light.value
+                blocks, light = chunk.blocks, chunk.light
+                layers += (blocks.slot, blocks.value, light.slot, light.value)
+        table = np.array(layers, np.int64).reshape(27, 4).T
         shape = padded_shape((CHUNK_SIZE,) * 3)
-        blocks = gather_padded(self._block_pool.data, block_slots, block_values, np.empty(shape, np.uint8))
-        light = gather_padded(self._light_pool.data, light_slots, light_values, np.empty(shape, np.uint8))
+        blocks = gather_padded(self._block_pool.data, table[0], table[1], np.empty(shape, np.uint8))
+        light = gather_padded(self._light_pool.data, table[2], table[3], np.empty(shape, np.uint8))
         return blocks, light
 
     def mesh_chunk(self, cx: int, cy: int, cz: int, method: str = "greedy") -> np.ndarray:

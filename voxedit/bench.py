@@ -108,7 +108,15 @@ def _light_rows(world: World, repeat: int) -> list[Row]:
         cx = next(column_x)
         world.set_region((cx * CHUNK_SIZE, 0, 0), hills_column(cx * CHUNK_SIZE, 0))
 
-    rows = [Row("sunlight+blocklight for a new chunk column", median_us(new_column, max(5, repeat // 10)) / 1000, "ms")]
+    def streamed_column():
+        cx = next(column_x)
+        world.install_column(cx, 0, hills_column(cx * CHUNK_SIZE, 0))
+
+    runs = max(5, repeat // 10)
+    rows = [
+        Row("sunlight+blocklight for a new chunk column (as an edit)", median_us(new_column, runs) / 1000, "ms"),
+        Row("  the same, as streaming installs a column", median_us(streamed_column, runs) / 1000, "ms"),
+    ]
     spot = (16, 60, 16)
     place = median_us(lambda: (world.set_voxel(*spot, "torch"), world.set_voxel(*spot, "air")), repeat)
     place_only = median_us(lambda: world.set_voxel(*spot, "torch"), 1, warmup=0)

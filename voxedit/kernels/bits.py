@@ -47,45 +47,41 @@ def _load_bytes(context, builder, array_type, array, start, width):
     return builder.load(builder.bitcast(builder.gep(data, [start]), vector.as_pointer()), align=1)
 
 
-def _mask(builder, flags, width):
-    """A vector of `width` booleans as the low bits of a uint64."""
-    return builder.zext(builder.bitcast(flags, ir.IntType(width)), _WORD)
+def _splat(context, builder, array_type, args, width):
+    """The third argument, a byte, in every lane."""
+    vector = ir.VectorType(ir.IntType(8), width)
+    undefined = ir.Constant(vector, ir.Undefined)
+    first = builder.insert_element(undefined, args[2], ir.Constant(ir.IntType(32), 0))
+    return builder.shuffle_vector(first, undefined, ir.Constant(ir.VectorType(ir.IntType(32), width), [0] * width))
 
 
-def _byte_intrinsics(width):
-    """`matches(data, start, value)` and `equal(data, a, b)` over `width` bytes of a uint8 array."""
+def _bytes_from(context, builder, array_type, args, width):
+    """The bytes of the array from the third argument on."""
+    return _load_bytes(context, builder, array_type, args[0], args[2], width)
+
+
+def _byte_compare(width, operand_type, operand):
+    """An intrinsic f(data, start, x) -> uint64: bit i set where data[start + i]
+    equals lane i of `operand` (built from the arguments)."""
 
     @intrinsic
-    def matches(typingctx, data, start, value):
+    def compare(typingctx, data, start, x):
         if not (isinstance(data, types.Array) and data.dtype == types.uint8):
             return None
 
         def codegen(context, builder, signature, args):
             block = _load_bytes(context, builder, signature.args[0], args[0], args[1], width)
-            undefined = ir.Constant(block.type, ir.Undefined)
-            first = builder.insert_element(undefined, args[2], ir.Constant(ir.IntType(32), 0))
-            splat = builder.shuffle_vector(first, undefined, ir.Constant(ir.VectorType(ir.IntType(32), width), [0] * width))
-            return _mask(builder, builder.icmp_unsigned("==", block, splat), width)
+            other = operand(context, builder, signature.args[0], args, width)
+            flags = builder.icmp_unsigned("==", block, other)
+            return builder.zext(builder.bitcast(flags, ir.IntType(width)), _WORD)
 
-        return types.uint64(data, types.intp, types.uint8), codegen
+        return types.uint64(data, types.intp, operand_type), codegen
 
-    @intrinsic
-    def equal(typingctx, data, a, b):
-        if not (isinstance(data, types.Array) and data.dtype == types.uint8):
-            return None
-
-        def codegen(context, builder, signature, args):
-            first = _load_bytes(context, builder, signature.args[0], args[0], args[1], width)
-            second = _load_bytes(context, builder, signature.args[0], args[0], args[2], width)
-            return _mask(builder, builder.icmp_unsigned("==", first, second), width)
-
-        return types.uint64(data, types.intp, types.intp), codegen
-
-    return matches, equal
+    return compare
 
 
 # matches(data, start, value): bit i set where data[start + i] == value, for i < 32 (or 64);
 # equal(data, a, b): bit i set where data[a + i] == data[b + i]. data is a flat uint8 array,
 # and the caller keeps every byte read inside it.
-matches32, equal32 = _byte_intrinsics(32)
-matches64, equal64 = _byte_intrinsics(64)
+matches32, equal32 = _byte_compare(32, types.uint8, _splat), _byte_compare(32, types.intp, _bytes_from)
+matches64, equal64 = _byte_compare(64, types.uint8, _splat), _byte_compare(64, types.intp, _bytes_from)

@@ -3,17 +3,18 @@
 The input is a *padded* voxel array: the box to mesh plus a one-cell border
 that is read (for culling, AO and light) but never meshed. Each (x, y) column
 of the box becomes 64-bit words over z: which cells are non-air and which
-are opaque. Face visibility for all six directions then costs one word
-operation per column (neighbouring columns for X and Y, a shift for Z), so the
-kernel only ever touches cells that actually show a face.
+are opaque, each from one vector compare of the column's bytes. Face
+visibility for all six directions then costs one word operation per column
+(neighbouring columns for X and Y, a shift for Z), so the rest of the kernel
+only ever touches cells that actually show a face.
 
 A face's AO depends on the opacity of the 3 x 3 cells in front of it. Those
-come from three opacity words, one per row of the face's slice, as 3-bit
-windows, and index a 512-entry table. Z faces run along y, so the opacity
-words are also kept transposed (words over y). The greedy merge walks the
-visibility bits with count-trailing-zeros in exactly the order of the classic
-slice-by-slice mask scan, which makes its output identical to that scan's
-(see `mesh_reference.greedy_reference`).
+come from three opacity rows of the slice in front, as 3-bit windows, and
+index a 512-entry table. Z faces run along y, so the opacity words are also
+kept transposed (words over y). The greedy merge walks the visibility bits
+with count-trailing-zeros in exactly the order of the classic slice-by-slice
+mask scan, which makes its output identical to that scan's (see
+`mesh_reference.greedy_reference`).
 
 Output rows are int16: x, y, z, face, du, dv, block, ao0..ao3 and, when light
 is meshed, sun0..sun3 and blocklight0..blocklight3, so the caller can view
@@ -320,8 +321,7 @@ def mesh_padded(padded, light, nz, opaque, method, with_light):
     """Mesh the interior of `padded` (and read `light`, same shape, when `with_light`).
 
     `padded` is laid out by `padded_shape`: the box sits at [1, n + 1) on
-    each axis, and z rows run on to a multiple of 8 bytes; `nz` is the box's
-    real depth. Returns an int16 array, one row per quad (see the module
+    each axis, and z rows run on past it; `nz` is the box's real depth. Returns an int16 array, one row per quad (see the module
     docstring), the number of faces the method emits before merging, and the
     number of non-air cells.
     Each face direction is laid out as slices s along its normal with rows u

@@ -52,14 +52,17 @@ def pad_box(voxels):
     nx, ny, nz = voxels.shape
     padded = np.zeros((nx + 2, ny + 2, 40 if nz <= 32 else 72), np.uint8)
     target = padded.reshape(-1)
-    largest = np.uint8(0)
+    source = np.ascontiguousarray(voxels).reshape(-1)
+    row = np.uint64(padded.shape[2])
     for x in range(nx):
         for y in range(ny):
-            start = np.uint64(((x + 1) * (ny + 2) + y + 1) * padded.shape[2] + 1)
+            start = np.uint64((x + 1) * (ny + 2) + y + 1) * row + _ONE
+            first = np.uint64((x * ny + y) * nz)
             for z in range(np.uint64(nz)):  # unsigned: no negative-index checks, so this vectorises
-                block = voxels[x, y, z]
-                target[start + z] = block
-                largest = max(largest, block)
+                target[start + z] = source[first + z]
+    largest = np.uint8(0)
+    for block in source:
+        largest = max(largest, block)
     return padded, largest
 
 
@@ -321,8 +324,8 @@ def mesh_padded(padded, light, nz, opaque, method, with_light):
     """Mesh the interior of `padded` (and read `light`, same shape, when `with_light`).
 
     `padded` is laid out by `padded_shape`: the box sits at [1, n + 1) on
-    each axis, and z rows run on past it; `nz` is the box's real depth. Returns an int16 array, one row per quad (see the module
-    docstring), the number of faces the method emits before merging, and the
+    each axis, and z rows run on past it; `nz` is the box's real depth.
+    Returns an int16 array, one row per quad (see the module docstring), the number of faces the method emits before merging, and the
     number of non-air cells.
     Each face direction is laid out as slices s along its normal with rows u
     and bits v (X faces: x, y, z; Y faces: y, x, z; Z faces: z, x, y), and

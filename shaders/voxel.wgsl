@@ -27,7 +27,7 @@ struct VertexOut {
     @location(2) quad_uv: vec2<f32>,
     @location(3) ao: f32,
     @location(4) light: vec2<f32>,            // sun, block light, 0..15
-    @location(5) @interpolate(flat) info: vec4<u32>,  // face, du, dv, quad id
+    @location(5) @interpolate(flat) info: vec4<u32>,  // face, du, dv, quad id (unique within the frame's chunks)
     @location(6) @interpolate(flat) flip: u32,
 };
 
@@ -94,7 +94,9 @@ fn vs_main(@builtin(vertex_index) vi: u32, @builtin(instance_index) ii: u32,
     out.quad_uv = uv * vec2<f32>(f32(du), f32(dv));
     out.ao = f32((w1 >> (8u + 2u * corner)) & 3u);
     out.light = vec2<f32>(f32((w2 >> (4u * corner)) & 15u), f32((w2 >> (16u + 4u * corner)) & 15u));
-    out.info = vec4<u32>(face, du, dv, ii);
+    // quad id for the quads overlay: the instance is the quad's place in its chunk's range
+    let o = vec3<u32>(vec3<i32>(chunk.origin.xyz));
+    out.info = vec4<u32>(face, du, dv, ii ^ (o.x * 73856093u) ^ (o.y * 19349663u) ^ (o.z * 83492791u));
     out.flip = flip;
     return out;
 }
@@ -144,7 +146,7 @@ fn shade(in: VertexOut) -> vec4<f32> {
     let size = vec2<f32>(f32(in.info.y), f32(in.info.z));
     var base = in.color.rgb;
     if frame.flags.y == 1u {
-        base = hash_color(in.info.w * 7919u + u32(in.world.x * 131.0 + in.world.z * 17.0 + in.world.y));
+        base = hash_color(in.info.w);
     }
     let ao_levels = array<f32, 4>(0.42, 0.62, 0.8, 1.0);
     let ao = select(1.0, mix(ao_levels[u32(floor(in.ao))], ao_levels[min(u32(ceil(in.ao)), 3u)], fract(in.ao)),

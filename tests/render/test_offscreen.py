@@ -88,6 +88,16 @@ def test_quad_overlay_colours_each_merged_quad(hills):
     assert len(colours) > 10 * len({tuple(p) for p in plain[ground, ::4, :3].reshape(-1, 3)}) ** 0.5
 
 
+def test_quad_overlay_fills_a_quad_with_one_colour():
+    world = World()
+    world.set_region((0, 10, 0), np.full((12, 1, 12), block_id("stone"), np.uint8))  # its top is one quad
+    camera = Camera(x=6, y=30, z=6, yaw=0, pitch=-89)
+    image, _ = OffscreenRenderer(world).render(camera, SIZE, RenderSettings(overlay="quads"))
+    centre = image[80:120, 140:180, :3].reshape(-1, 3)
+    assert len({tuple(p) for p in centre}) == 1
+    assert not is_sky(image[100, 160])
+
+
 @pytest.mark.parametrize(
     "settings", [RenderSettings(wireframe=True), RenderSettings(chunk_borders=True), RenderSettings(overlay="light")]
 )

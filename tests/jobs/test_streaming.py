@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from voxedit.blocks import block_id
 from voxedit.jobs import ColumnStreamer, SyncExecutor
 from voxedit.terrain import TerrainGenerator
 from voxedit.world import World
@@ -69,6 +70,19 @@ def test_a_result_whose_window_changed_is_thrown_away_and_redone():
     assert not world.is_generated(0, 0)  # stale: dropped
     stream_until_loaded(streamer, 16, 16)
     assert world.is_generated(0, 0)
+
+
+def test_an_edit_ahead_of_the_stream_is_kept_when_its_column_arrives():
+    world = World(generator=GEN)
+    streamer = ColumnStreamer(world, DeferredExecutor(), distance=1)
+    streamer.update(16, 16)  # the streamer now owns generation; column (1, 0) is queued, not made
+    assert not world.is_generated(1, 0)
+    world.set_voxel(40, 250, 8, "glowstone")
+    stream_until_loaded(streamer, 16, 16)
+    assert world.get_voxel(40, 250, 8) == block_id("glowstone")
+    expected = GEN.column(1, 0)
+    expected[8, 250, 8] = block_id("glowstone")
+    np.testing.assert_array_equal(world.get_region((32, 0, 0), (64, 256, 32)), expected)
 
 
 def test_far_terrain_covers_the_ring_beyond_the_detail_without_gaps():

@@ -168,6 +168,9 @@ class World:
             return set()
         reach = lighting.REACH
         self.ensure_columns((lo[0] - reach, 0, lo[2] - reach), (hi[0] + reach, 1, hi[2] + reach))
+        # even while a streamer makes columns in the background, an edit lands on made terrain,
+        # so the column arriving later cannot overwrite it
+        self._generate_columns(lo, hi)
         old = self.gather(lo, hi, "blocks")
         self.scatter(lo, blocks, "blocks")
         if not self._generating:
@@ -235,8 +238,13 @@ class World:
 
     # ------------------------------------------------------------ generation
     def ensure_columns(self, lo, hi) -> None:
-        """Generate every chunk column the box [lo, hi) touches in x and z that is not there yet."""
-        if self.generator is None or not self.auto_generate or self._generating:
+        """Generate every chunk column the box [lo, hi) touches in x and z that is
+        not there yet, unless a streamer makes them (`auto_generate` off)."""
+        if self.auto_generate:
+            self._generate_columns(lo, hi)
+
+    def _generate_columns(self, lo, hi) -> None:
+        if self.generator is None or self._generating:
             return
         for cx in range(lo[0] // CHUNK_SIZE, (hi[0] - 1) // CHUNK_SIZE + 1):
             for cz in range(lo[2] // CHUNK_SIZE, (hi[2] - 1) // CHUNK_SIZE + 1):

@@ -18,7 +18,12 @@ def _scalar_ops(word, high, low, shift):
 
 @njit
 def _byte_ops(data, start, value):
-    return matches32(data, start, value), matches64(data, start, value), equal32(data, start, start + 1), equal64(data, start, start + 1)
+    return (
+        matches32(data, start, value),
+        matches64(data, start, value),
+        equal32(data, start, start + 1),
+        equal64(data, start, start + 1),
+    )
 
 
 @given(words, words, words, st.integers(0, 63))

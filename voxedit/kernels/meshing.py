@@ -325,8 +325,9 @@ def mesh_padded(padded, light, nz, opaque, method, with_light):
 
     `padded` is laid out by `padded_shape`: the box sits at [1, n + 1) on
     each axis, and z rows run on past it; `nz` is the box's real depth.
-    Returns an int16 array, one row per quad (see the module docstring), the number of faces the method emits before merging, and the
-    number of non-air cells.
+    Returns an int16 array, one row per quad (see the module docstring), the
+    number of faces the method emits before merging, and the number of
+    non-air cells.
     Each face direction is laid out as slices s along its normal with rows u
     and bits v (X faces: x, y, z; Y faces: y, x, z; Z faces: z, x, y), and
     keys are computed one slice at a time into a small reused grid.
@@ -409,7 +410,23 @@ def _slice_keys(rows, occupied, s, face, shape, flat, opacity, lflat, with_light
             r0, r1, r2 = _row(layer, u, front), _row(layer, u + 1, front), _row(layer, u + 2, front)
         above = rows[u - 1] if u > 0 else np.uint64(0)
         if with_light:
-            _row_keys(rows[u], above, u, start, du, dv, (sx, -sx, sy, -sy, 1, -1)[face], r0, r1, r2, flat, lflat, True, keys, same)
+            _row_keys(
+                rows[u],
+                above,
+                u,
+                start,
+                du,
+                dv,
+                (sx, -sx, sy, -sy, 1, -1)[face],
+                r0,
+                r1,
+                r2,
+                flat,
+                lflat,
+                True,
+                keys,
+                same,
+            )
         else:
             _row_keys(rows[u], above, u, start, du, dv, 0, r0, r1, r2, flat, lflat, False, keys, same)
 

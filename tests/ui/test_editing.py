@@ -123,3 +123,17 @@ def test_mirror_x_repeats_the_dab_across_the_plane(qtbot, window):
     qtbot.waitUntil(lambda: world.get_voxel(8, 11, 8) == STONE, timeout=5_000)
     assert world.get_voxel(16, 11, 8) == STONE  # 8 mirrored across x = 12
     assert window.editing.undo_stack.count() == 1
+
+
+def test_fill_tool_paints_the_whole_floor_in_one_click(qtbot, window):
+    world = window.viewport.world
+    window.docks["palette"].widget().buttons[DIRT].click()
+    qtbot.keyClick(window.viewport.canvas, QtCore.Qt.Key.Key_G)
+    assert window.tool_actions["fill"].isChecked()
+    click(qtbot, window)
+    qtbot.waitUntil(lambda: world.get_voxel(8, 10, 8) == DIRT, timeout=5_000)
+    assert (world.get_region((0, 10, 0), (32, 11, 32)) == DIRT).all()
+    assert world.get_voxel(8, 11, 8) == 0 and window.editing.undo_stack.count() == 1
+    assert "Filled 1,024 voxels" in window.statusBar().currentMessage()
+    qtbot.keyClick(window.viewport.canvas, QtCore.Qt.Key.Key_Z, QtCore.Qt.KeyboardModifier.ControlModifier)
+    assert (world.get_region((0, 10, 0), (32, 11, 32)) == STONE).all()

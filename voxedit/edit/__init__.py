@@ -1,4 +1,4 @@
-"""Editing: brushes (shape x mode), picking, and the one commit path with undoable records.
+"""Editing: brushes (shape x mode), the paint bucket, picking, and the one commit path with undoable records.
 
 This layer imports neither Qt nor wgpu; the window wraps `Edit`s in
 QUndoCommands.
@@ -6,6 +6,7 @@ QUndoCommands.
 
 from voxedit.edit.brush import MAX_RADIUS, MODES, SHAPES, Brush
 from voxedit.edit.edits import Edit, EditGroup, commit
+from voxedit.edit.fill import Fill, FillResult
 from voxedit.edit.picking import Hit, pick
 
-__all__ = ["MAX_RADIUS", "MODES", "SHAPES", "Brush", "Edit", "EditGroup", "Hit", "commit", "pick"]
+__all__ = ["MAX_RADIUS", "MODES", "SHAPES", "Brush", "Edit", "EditGroup", "Fill", "FillResult", "Hit", "commit", "pick"]

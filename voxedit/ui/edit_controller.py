@@ -1,4 +1,4 @@
-"""The editing tools of the window: brush strokes and light placement, recorded on a QUndoStack.
+"""The editing tools of the window: brush strokes, the paint bucket and light placement, recorded on a QUndoStack.
 
 A tool is a small state machine: press starts a stroke, drags add dabs no
 closer than the spacing, release ends it. Every dab goes through the core's
@@ -15,7 +15,8 @@ import numpy as np
 from PySide6 import QtCore, QtGui
 
 from voxedit.blocks import EMISSION, block_id
-from voxedit.edit import Brush, EditGroup, Hit, pick
+from voxedit.edit import Brush, EditGroup, Fill, Hit, pick
+from voxedit.edit.fill import FILL_LIMIT, FILL_REACH
 from voxedit.ui.viewport import Tool, Viewport
 
 PICK_DISTANCE = 400.0
@@ -181,11 +182,40 @@ class LightTool(_StrokeTool):
         return "Place light" if self.controller.light_mode == "place" else "Remove light"
 
 
+class FillTool(_StrokeTool):
+    """The paint bucket: a click gives the chosen block to the face-connected body of the voxel under the cursor."""
+
+    name = "fill"
+
+    def target(self, hit: Hit):
+        return hit.voxel
+
+    def spacing(self) -> float:
+        return 1.0e9  # one fill per press
+
+    def dab(self, hit: Hit, target) -> None:
+        result = Fill(self.controller.brush.block).apply(self.viewport.world, target)
+        self._group.add(result.edit)
+        filled = f"Filled {result.edit.changed:,} voxels"
+        if result.stopped_early:
+            filled += f" and stopped: a fill reaches {FILL_REACH} voxels out and fills at most {FILL_LIMIT:,}"
+        self.controller.message.emit(filled)
+
+    def hover(self, x, y) -> None:
+        hit = self._hit(x, y)
+        self.viewport.set_setting("preview", None if hit is None else (*self.target(hit), 0, "cube"))
+
+    def describe(self) -> str:
+        return "Fill"
+
+
 class EditController(QtCore.QObject):
     """The window's editing state: the active tool, brush settings, chosen block, undo stack."""
 
     block_changed = QtCore.Signal(int)
     tool_changed = QtCore.Signal(str)
+    #: a line for the status bar about what a tool just did
+    message = QtCore.Signal(str)
 
     def __init__(self, viewport: Viewport, parent=None):
         super().__init__(parent)
@@ -194,7 +224,7 @@ class EditController(QtCore.QObject):
         self.brush = BrushSettings()
         self.light_block = block_id("torch")
         self.light_mode = "place"
-        self.tools = {"brush": BrushTool(self), "light": LightTool(self)}
+        self.tools = {"brush": BrushTool(self), "fill": FillTool(self), "light": LightTool(self)}
         self.set_tool("brush")
 
     def set_tool(self, name: str) -> None:

@@ -124,7 +124,7 @@ class MainWindow(QtWidgets.QMainWindow):
         toolbar = self.addToolBar("Tools")
         toolbar.setObjectName("tools toolbar")
         group = QtGui.QActionGroup(self)
-        for name, text, shortcut in (("brush", "&Brush", "B"), ("light", "&Light", "T")):
+        for name, text, shortcut in (("brush", "&Brush", "B"), ("fill", "&Fill", "G"), ("light", "&Light", "T")):
             action = self._toggle(
                 menu, name, text, shortcut, name == "brush", lambda on, n=name: on and self.editing.set_tool(n)
             )
@@ -133,6 +133,7 @@ class MainWindow(QtWidgets.QMainWindow):
             self.tool_actions[name] = action
             self.view_actions.pop(name)
         self.editing.tool_changed.connect(lambda name: self.tool_actions[name].setChecked(True))
+        self.editing.message.connect(lambda text: self.statusBar().showMessage(text, 8000))
         menu.addSeparator()
         self._action(menu, "smaller", "Smaller Brush", "[", lambda: self._step_radius(-1))
         self._action(menu, "bigger", "Bigger Brush", "]", lambda: self._step_radius(1))

@@ -1,0 +1,66 @@
+"""The paint bucket: one block across a whole connected body of another.
+
+A click on a voxel gives the fill's block to it and to every voxel of the
+same block joined to it through faces (not edges or corners), as far as
+`reach` cells from it and at most `limit` voxels, so a click on a mountain
+cannot run away with the terrain. The result says when it stopped early.
+It commits through `voxedit.edit.edits.commit` like every edit.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from voxedit.blocks import resolve
+from voxedit.edit.edits import Edit, commit
+from voxedit.kernels.fill import flood_fill
+from voxedit.world import WORLD_HEIGHT, World
+
+FILL_REACH = 64
+FILL_LIMIT = 64**3
+
+
+class FillResult(NamedTuple):
+    edit: Edit
+    #: the body went on past the reach or the limit, so part of it kept its block
+    stopped_early: bool
+
+
+@dataclass(frozen=True)
+class Fill:
+    """Fill with `block` (an id or a name; air empties the body)."""
+
+    block: int | str
+    reach: int = FILL_REACH
+    limit: int = FILL_LIMIT
+
+    def __post_init__(self):
+        object.__setattr__(self, "block", resolve(self.block))
+        if not (isinstance(self.reach, int) and self.reach >= 0 and isinstance(self.limit, int) and self.limit >= 1):
+            raise ValueError(f"a fill needs reach >= 0 and limit >= 1, got {self.reach}, {self.limit}")
+
+    def apply(self, world: World, start) -> FillResult:
+        """Fill the body holding voxel `start`; the edit is committed and undoable."""
+        start = tuple(int(c) for c in start)
+        if not 0 <= start[1] < WORLD_HEIGHT:
+            raise ValueError(f"y {start[1]} is outside the world (0..{WORLD_HEIGHT - 1})")
+        lo = (start[0] - self.reach, max(0, start[1] - self.reach), start[2] - self.reach)
+        hi = (start[0] + self.reach + 1, min(WORLD_HEIGHT, start[1] + self.reach + 1), start[2] + self.reach + 1)
+        old = world.get_region(lo, hi)
+        mask, _, cut_short = flood_fill(old, np.subtract(start, lo), self.limit)
+        new = old.copy()
+        new[mask] = self.block
+        return FillResult(commit(world, lo, old, new), cut_short or _at_open_edge(mask, lo, hi))
+
+
+def _at_open_edge(mask: np.ndarray, lo, hi) -> bool:
+    """Whether the filled cells touch a side of the box that is not the world's top or bottom."""
+    faces = [mask[0], mask[-1], mask[:, :, 0], mask[:, :, -1]]
+    if lo[1] > 0:
+        faces.append(mask[:, 0])
+    if hi[1] < WORLD_HEIGHT:
+        faces.append(mask[:, -1])
+    return any(face.any() for face in faces)

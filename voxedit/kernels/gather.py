@@ -16,39 +16,36 @@ def gather_padded(pool, slots, values, out):
     (dx, dy, dz) in -1..1, x slowest: chunk i is pool[slots[i]], or all
     values[i] where slots[i] < 0. out[p] is cell p - 1 of the middle one.
 
-    It copies chunk by chunk, so a uniform chunk is a fill that never
-    touches the pool.
+    It fills one padded z row at a time: the border cell before it, the n
+    cells of the chunk in line with it (one vectorised copy, or a fill for a
+    uniform chunk) and the border cell after it.
     """
     n = pool.shape[1]
     source = pool.reshape(-1)
     target = out.reshape(-1)
     oy, ox = out.shape[2], out.shape[1] * out.shape[2]
-    for i in range(27):
-        x0, x1, sx = _span(i // 9, n)
-        y0, y1, sy = _span((i // 3) % 3, n)
-        z0, z1, sz = _span(i % 3, n)
-        slot = slots[i]
-        # flat, unsigned offsets: no negative-index checks, so the z runs vectorise
-        for x in range(x0, x1):
-            for y in range(y0, y1):
-                dst = np.uint64(x * ox + y * oy)
-                if slot < 0:
-                    fill = values[i]
-                    for z in range(np.uint64(z0), np.uint64(z1)):
-                        target[dst + z] = fill
-                else:
-                    src = np.uint64(((slot * n + x - sx) * n + y - sy) * n - sz)
-                    for z in range(np.uint64(z0), np.uint64(z1)):
-                        target[dst + z] = source[src + z]
+    one, size = np.uint64(1), np.uint64(n)
+    cells = size * size * size
+    for px in range(n + 2):
+        ix, cx = (0, n - 1) if px == 0 else ((1, px - 1) if px <= n else (2, 0))
+        for py in range(n + 2):
+            iy, cy = (0, n - 1) if py == 0 else ((1, py - 1) if py <= n else (2, 0))
+            before = (ix * 3 + iy) * 3  # the neighbours at dz = -1, 0, +1 follow each other
+            dst = np.uint64(px * ox + py * oy)
+            row = np.uint64((cx * n + cy) * n)  # the cells' offset inside a chunk
+            slot = slots[before]
+            target[dst] = values[before] if slot < 0 else source[np.uint64(slot) * cells + row + size - one]
+            slot = slots[before + 2]
+            target[dst + size + one] = values[before + 2] if slot < 0 else source[np.uint64(slot) * cells + row]
+            slot = slots[before + 1]
+            first = dst + one
+            # flat, unsigned offsets: no negative-index checks, so the runs vectorise
+            if slot < 0:
+                fill = values[before + 1]
+                for z in range(size):
+                    target[first + z] = fill
+            else:
+                src = np.uint64(slot) * cells + row
+                for z in range(size):
+                    target[first + z] = source[src + z]
     return out
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _span(d, n):
-    """For neighbour offset d - 1 along an axis: the range of padded cells it
-    fills and the shift from padded to chunk coordinates."""
-    if d == 0:
-        return 0, 1, 1 - n
-    if d == 1:
-        return 1, n + 1, 1
-    return n + 1, n + 2, n + 1

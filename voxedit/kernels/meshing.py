@@ -35,6 +35,7 @@ _ONE = np.uint64(1)
 _SEVEN = np.uint64(7)
 
 
+@njit(cache=True, nogil=True)
 def padded_shape(shape):
     """The array shape that holds a box of `shape` plus its one-cell border.
     z rows are 40 bytes long for a depth up to 32 and 72 up to 64, so that
@@ -50,7 +51,7 @@ def pad_box(voxels):
     `padded_shape`, and the largest id it holds (so callers validate ids
     without another pass over the box)."""
     nx, ny, nz = voxels.shape
-    padded = np.zeros((nx + 2, ny + 2, 40 if nz <= 32 else 72), np.uint8)
+    padded = np.zeros(padded_shape(voxels.shape), np.uint8)
     target = padded.reshape(-1)
     source = np.ascontiguousarray(voxels).reshape(-1)
     row = np.uint64(padded.shape[2])
@@ -226,18 +227,20 @@ def _opacity_planes(masks, pad_lo, pad_hi, nz):
 
 @njit(cache=True, nogil=True, inline="always")
 def _store_row(out, cells, lo, hi, n):
+    """out[0], out[1] = the low and high words of lo | cells << 1 | hi << (n + 1)."""
     out[0] = lo | (cells << _ONE) | (hi << np.uint64(n + 1) if n < 63 else np.uint64(0))
     out[1] = (cells >> np.uint64(63)) | (hi << np.uint64(n - 63) if n >= 63 else np.uint64(0))
 
 
 @njit(cache=True, nogil=True, inline="always")
 def _window(row, v):
-    """Opacity bits of cells v - 1, v, v + 1 of a row stored by `_store_row`, as (low, high) words."""
+    """Opacity bits of cells v - 1, v, v + 1 of `row`, the (low, high) words `_store_row` wrote."""
     return shift_pair(row[1], row[0], np.uint64(v)) & _SEVEN
 
 
 @njit(cache=True, nogil=True, inline="always")
 def _row(layer, a, b):
+    """The (low, high) words of row (a, b) of one layout of `_opacity_planes`."""
     return layer[a, b, 0], layer[a, b, 1]
 
 

@@ -137,3 +137,19 @@ def test_fill_tool_paints_the_whole_floor_in_one_click(qtbot, window):
     assert "Filled 1,024 voxels" in window.statusBar().currentMessage()
     qtbot.keyClick(window.viewport.canvas, QtCore.Qt.Key.Key_Z, QtCore.Qt.KeyboardModifier.ControlModifier)
     assert (world.get_region((0, 10, 0), (32, 11, 32)) == STONE).all()
+
+
+def test_fill_follows_the_mirror_planes(qtbot, window):
+    world = window.viewport.world
+    world.set_region((6, 11, 6), np.full((3, 1, 3), DIRT, np.uint8))  # under the cursor at (8, 11, 8)
+    world.set_region((16, 11, 6), np.full((3, 1, 3), DIRT, np.uint8))  # its mirror image across x = 12
+    panel = window.docks["brush"].widget()
+    panel.mirror_x_at.setValue(12)
+    panel.mirror_x.setChecked(True)
+    window.docks["palette"].widget().buttons[block_id("sand")].click()
+    window.editing.set_tool("fill")
+    click(qtbot, window)
+    qtbot.waitUntil(lambda: world.get_voxel(17, 11, 7) == block_id("sand"), timeout=5_000)
+    assert (world.get_region((6, 11, 6), (9, 12, 9)) == block_id("sand")).all()
+    assert "Filled 18 voxels" in window.statusBar().currentMessage()
+    assert window.editing.undo_stack.count() == 1

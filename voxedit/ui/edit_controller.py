@@ -102,6 +102,16 @@ class _StrokeTool(Tool):
     def spacing(self) -> float:
         return 1.0
 
+    def mirrored(self, centre) -> list[tuple[int, int, int]]:
+        """The centre and its mirror images across the mirror planes the Brush dock enables."""
+        centres = {tuple(centre)}
+        s = self.controller.brush
+        if s.mirror_x is not None:
+            centres |= {(2 * s.mirror_x - x, y, z) for x, y, z in centres}
+        if s.mirror_z is not None:
+            centres |= {(x, y, 2 * s.mirror_z - z) for x, y, z in centres}
+        return sorted(centres)
+
     def hover(self, x, y) -> None: ...
     def target(self, hit: Hit): ...
     def dab(self, hit: Hit, target) -> None: ...
@@ -129,16 +139,6 @@ class BrushTool(_StrokeTool):
         brush = self.brush()
         for centre in self.mirrored(target):
             self._group.add(brush.apply(self.viewport.world, centre))
-
-    def mirrored(self, centre) -> list[tuple[int, int, int]]:
-        """The centre and its mirror images across the enabled planes."""
-        centres = {tuple(centre)}
-        s = self.settings
-        if s.mirror_x is not None:
-            centres |= {(2 * s.mirror_x - x, y, z) for x, y, z in centres}
-        if s.mirror_z is not None:
-            centres |= {(x, y, 2 * s.mirror_z - z) for x, y, z in centres}
-        return sorted(centres)
 
     def hover(self, x, y) -> None:
         hit = self._hit(x, y)
@@ -194,10 +194,12 @@ class FillTool(_StrokeTool):
         return 1.0e9  # one fill per press
 
     def dab(self, hit: Hit, target) -> None:
-        result = Fill(self.controller.brush.block).apply(self.viewport.world, target)
-        self._group.add(result.edit)
-        filled = f"Filled {result.edit.changed:,} voxels"
-        if result.stopped_early:
+        fill = Fill(self.controller.brush.block)
+        results = [fill.apply(self.viewport.world, centre) for centre in self.mirrored(target)]
+        for result in results:
+            self._group.add(result.edit)
+        filled = f"Filled {sum(r.edit.changed for r in results):,} voxels"
+        if any(r.stopped_early for r in results):
             filled += f" and stopped: a fill reaches {FILL_REACH} voxels out and fills at most {FILL_LIMIT:,}"
         self.controller.message.emit(filled)
 

@@ -71,7 +71,6 @@ def _relight_channel(voxels, light, opaque, emission, seeds, shift, box):
     `box` (6 ints: lo x, y, z, hi x, y, z) grows to cover every written cell.
     """
     sun = shift == SUN_SHIFT
-    shape = voxels.shape
     removal = np.empty(max(64, seeds.size * 8), np.int64)
     refill = np.empty(max(64, seeds.size * 8), np.int64)
     n_removal = 0
@@ -88,30 +87,13 @@ def _relight_channel(voxels, light, opaque, emission, seeds, shift, box):
             nx, ny, nz = x + _DX[d], y + _DY[d], z + _DZ[d]
             if _level(light, nx, ny, nz, shift) > 0:
                 refill, n_refill = _push(refill, n_refill, _pack(nx, ny, nz))
-    # unspread: clear every cell whose light came through the removed ones
-    head = 0
-    while head < n_removal:
-        entry = removal[head]
-        head += 1
-        level = entry >> 30
-        x, y, z = entry & _MASK10, (entry >> 10) & _MASK10, (entry >> 20) & _MASK10
-        for d in range(6):
-            nx, ny, nz = x + _DX[d], y + _DY[d], z + _DZ[d]
-            nl = _level(light, nx, ny, nz, shift)
-            if nl == 0:
-                continue
-            fed = nl < level or (sun and d == _DOWN and level == 15 and nl == 15)
-            if fed and not _in_margin(nx, ny, nz, shape):
-                _set_level(light, nx, ny, nz, shift, 0)
-                _grow(box, nx, ny, nz)
-                removal, n_removal = _push(removal, n_removal, _pack(nx, ny, nz) | (np.int64(nl) << 30))
-            else:
-                refill, n_refill = _push(refill, n_refill, _pack(nx, ny, nz))
+    nothing_skipped = (0, 0, 0, 0)
+    refill, n_refill = _unspread(
+        voxels, light, emission, shift, nothing_skipped, removal, n_removal, refill, n_refill, box
+    )
     if not sun:
         for p in seeds:
             refill, n_refill = _seed_emitter(voxels, light, emission, p, refill, n_refill)
-        for i in range(n_removal):
-            refill, n_refill = _seed_emitter(voxels, light, emission, removal[i] & 0x3FFFFFFF, refill, n_refill)
     _spread(voxels, light, opaque, shift, refill, n_refill, box)
 
 
@@ -250,9 +232,7 @@ def light_fresh_column(voxels, light, opaque, emission, x0, x1, z0, z1):
                     _set_level(light, x, y, z, shift, 0)
                     _grow(box, x, y, z)
                     removal, n_removal = _push(removal, n_removal, _pack(x, y, z) | (np.int64(level) << 30))
-        refill, n_refill = _unspread_outside(
-            voxels, light, emission, shift, column, removal, n_removal, refill, n_refill, box
-        )
+        refill, n_refill = _unspread(voxels, light, emission, shift, column, removal, n_removal, refill, n_refill, box)
         if shift == SUN_SHIFT:
             refill, n_refill = _push_sky_edges(voxels, light, opaque, tops, column, refill, n_refill)
         else:
@@ -263,8 +243,11 @@ def light_fresh_column(voxels, light, opaque, emission, x0, x1, z0, z1):
 
 
 @njit(cache=True, nogil=True)
-def _unspread_outside(voxels, light, emission, shift, column, removal, n_removal, refill, n_refill, box):
-    """The removal pass of `_relight_channel`, never entering the column; removed emitters light up again."""
+def _unspread(voxels, light, emission, shift, column, removal, n_removal, refill, n_refill, box):
+    """The removal pass ("unspread"): clear every cell whose light came through
+    the removed ones, queueing the lit cells at the boundary for the refill;
+    removed emitters light up again. It never enters `column` (x0, x1, z0, z1;
+    empty for none), which a fresh column's kernel has already lit."""
     x0, x1, z0, z1 = column
     shape = voxels.shape
     sun = shift == SUN_SHIFT

@@ -168,9 +168,10 @@ class World:
             return set()
         reach = lighting.REACH
         self.ensure_columns((lo[0] - reach, 0, lo[2] - reach), (hi[0] + reach, 1, hi[2] + reach))
-        # even while a streamer makes columns in the background, an edit lands on made terrain,
-        # so the column arriving later cannot overwrite it
-        self._generate_columns(lo, hi)
+        if not self.auto_generate:
+            # while a streamer makes columns in the background, an edit still lands on made
+            # terrain, so the column arriving later cannot overwrite it
+            self._generate_columns(lo, hi)
         old = self.gather(lo, hi, "blocks")
         self.scatter(lo, blocks, "blocks")
         if not self._generating:

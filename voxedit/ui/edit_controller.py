@@ -112,7 +112,11 @@ class _StrokeTool(Tool):
             centres |= {(x, y, 2 * s.mirror_z - z) for x, y, z in centres}
         return sorted(centres)
 
-    def hover(self, x, y) -> None: ...
+    def hover(self, x, y) -> None:
+        """Tint the one voxel a click would act on."""
+        hit = self._hit(x, y)
+        self.viewport.set_setting("preview", None if hit is None else (*self.target(hit), 0, "cube"))
+
     def target(self, hit: Hit): ...
     def dab(self, hit: Hit, target) -> None: ...
     def describe(self) -> str: ...
@@ -174,10 +178,6 @@ class LightTool(_StrokeTool):
             return
         self._group.add(brush.apply(world, target))
 
-    def hover(self, x, y) -> None:
-        hit = self._hit(x, y)
-        self.viewport.set_setting("preview", None if hit is None else (*self.target(hit), 0, "cube"))
-
     def describe(self) -> str:
         return "Place light" if self.controller.light_mode == "place" else "Remove light"
 
@@ -202,10 +202,6 @@ class FillTool(_StrokeTool):
         if any(r.stopped_early for r in results):
             filled += f" and stopped: a fill reaches {FILL_REACH} voxels out and fills at most {FILL_LIMIT:,}"
         self.controller.message.emit(filled)
-
-    def hover(self, x, y) -> None:
-        hit = self._hit(x, y)
-        self.viewport.set_setting("preview", None if hit is None else (*self.target(hit), 0, "cube"))
 
     def describe(self) -> str:
         return "Fill"

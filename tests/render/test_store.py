@@ -3,6 +3,8 @@ import numpy as np
 from voxedit.camera import MIN_Y, Camera, boxes_in_frustum, frustum_planes
 from voxedit.packing import PackedMesh
 from voxedit.render.allocator import RangeAllocator
+from voxedit.render.chunk_store import SLOT_BYTES, ChunkStore
+from voxedit.render.frame import plan_frame
 from voxedit.render.gpu import get_device
 from voxedit.render.renderer import Renderer
 
@@ -40,6 +42,39 @@ def test_store_grows_and_keeps_every_chunk():
         store.upload((i, 0, 0), PackedMesh(big, big[:0]))
     assert store.gpu_capacity_bytes >= 3 * 40_000 * 12
     assert len(store.entries) == 3 and store.gpu_bytes == 3 * 40_000 * 12
+
+
+def test_every_draw_record_lies_inside_the_buffers_and_draws_its_own_mesh():
+    """wgpu's check of indirect records is off (voxedit.render.gpu), so the records must be right as built:
+    after uploads, replacements, removals and growth, each record reads its own mesh's quads and slot."""
+    _, device = get_device()
+    store = ChunkStore(device, Renderer(device, "rgba8unorm").pipelines.store_layout, capacity=64)
+    rng = np.random.default_rng(3)
+    meshes = {}
+    for _ in range(300):
+        key = tuple(int(v) for v in rng.integers(0, 4, 3))
+        if key in meshes and rng.random() < 0.3:
+            store.remove(key)
+            del meshes[key]
+            continue
+        solid, see_through = int(rng.integers(0, 40)), int(rng.integers(0, 10))
+        words = rng.integers(0, 2**32, (solid + see_through, 3), dtype=np.uint32)
+        ghost = (1, 0, 0, 0.5) if rng.random() < 0.1 else None
+        store.upload(key, PackedMesh(words[:solid], words[solid:]), ghost=ghost)
+        meshes[key] = words
+    meshes = {k: w for k, w in meshes.items() if len(w)}
+    plan, _ = plan_frame(store.table, None, (0.0, 0.0, 0.0))
+    quads = np.frombuffer(device.queue.read_buffer(store.quad_buffer), np.uint32).reshape(-1, 3)
+    slots = store.origin_buffer.size // SLOT_BYTES
+    drawn: dict = {}
+    for vertices, count, first_vertex, first in plan.records.tolist():
+        assert vertices == 6 and first_vertex % 6 == 0 and first_vertex // 6 < slots
+        assert count > 0 and first + count <= len(quads)
+        drawn.setdefault(first_vertex // 6, []).append(quads[first : first + count])
+    by_slot = {store.entries[k].slot: words for k, words in meshes.items()}
+    assert drawn.keys() == by_slot.keys() and store.gpu_capacity_bytes > 64 * 12
+    for slot, parts in drawn.items():
+        np.testing.assert_array_equal(np.concatenate(parts), by_slot[slot])
 
 
 def test_frustum_keeps_boxes_in_front_and_drops_those_behind():

@@ -39,17 +39,18 @@ def _far_first(rows, lo, hi, eye):
 
 @njit(cache=True, nogil=True)
 def draw_records(start, opaque, blended, slot, naive, culled, ghost, lo, hi, inside, occluded, eye, with_ghosts):
-    """(opaque records, blended records, ghost records, counts): the world's meshes `inside` the frustum and
-    not `occluded`, opaque quads in row order, see-through quads and then ghosts furthest from `eye` first;
-    `counts` as COUNTS names them."""
+    """(records, lengths, counts): the draw records of the three passes one after another, as the indirect
+    buffer holds them, and how many each pass has: the world's meshes `inside` the frustum and not
+    `occluded`, opaque quads in row order, then see-through quads and then ghosts furthest from `eye`
+    first; `counts` as COUNTS names them."""
     n = start.shape[0]
     counts = np.zeros(len(COUNTS), np.int64)
     visible = np.zeros(n, np.bool_)
     solid, see_through, ghosts = 0, 0, 0
     for i in range(n):
         if ghost[i]:
-            ghosts += 1
             if with_ghosts:
+                ghosts += 1
                 counts[7] += opaque[i] + blended[i]
             continue
         counts[0] += 1
@@ -65,35 +66,30 @@ def draw_records(start, opaque, blended, slot, naive, culled, ghost, lo, hi, ins
             counts[6] += opaque[i] + blended[i]
             solid += opaque[i] > 0
             see_through += blended[i] > 0
-    solid_records = np.empty((solid, 4), np.uint32)
+    records = np.empty((solid + see_through + ghosts, 4), np.uint32)
     blended_rows = np.empty(see_through, np.int64)
-    k, b = 0, 0
+    ghost_rows = np.empty(ghosts, np.int64)
+    k, b, g = 0, 0, 0
     for i in range(n):
         if visible[i]:
             if opaque[i] > 0:
-                _record(solid_records, k, start[i], opaque[i], slot[i])
+                _record(records, k, start[i], opaque[i], slot[i])
                 k += 1
             if blended[i] > 0:
                 blended_rows[b] = i
                 b += 1
+        elif ghost[i] and with_ghosts:
+            ghost_rows[g] = i
+            g += 1
     blended_rows = _far_first(blended_rows, lo, hi, eye)
-    blended_records = np.empty((see_through, 4), np.uint32)
     for k in range(see_through):
         i = blended_rows[k]
-        _record(blended_records, k, start[i] + opaque[i], blended[i], slot[i])
-    ghost_rows = np.empty(ghosts if with_ghosts else 0, np.int64)
-    if with_ghosts:
-        g = 0
-        for i in range(n):
-            if ghost[i]:
-                ghost_rows[g] = i
-                g += 1
-        ghost_rows = _far_first(ghost_rows, lo, hi, eye)
-    ghost_records = np.empty((ghost_rows.shape[0], 4), np.uint32)
-    for k in range(ghost_rows.shape[0]):
+        _record(records, solid + k, start[i] + opaque[i], blended[i], slot[i])
+    ghost_rows = _far_first(ghost_rows, lo, hi, eye)
+    for k in range(ghosts):
         i = ghost_rows[k]
-        _record(ghost_records, k, start[i], opaque[i] + blended[i], slot[i])
-    return solid_records, blended_records, ghost_records, counts
+        _record(records, solid + see_through + k, start[i], opaque[i] + blended[i], slot[i])
+    return records, np.array([solid, see_through, ghosts], np.int64), counts
 
 
 @njit(cache=True, nogil=True)
@@ -157,12 +153,12 @@ def draw_records_reference(
         ],
         np.int64,
     )
-    return (
+    passes = (
         records(start[solid], opaque[solid], slot[solid]),
         records(start[see_through] + opaque[see_through], blended[see_through], slot[see_through]),
         records(start[ghosts], opaque[ghosts] + blended[ghosts], slot[ghosts]),
-        counts,
     )
+    return np.concatenate(passes), np.array([len(p) for p in passes], np.int64), counts
 
 
 @njit(cache=True, nogil=True)

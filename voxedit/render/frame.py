@@ -184,15 +184,22 @@ class MeshTable:
 
 @dataclass
 class FramePlan:
-    """What one frame draws: draw records (n, 4) uint32 per pass, in drawing order."""
+    """What one frame draws: the draw records (n, 4) uint32 of its passes, one pass after another as the
+    indirect buffer holds them, and how many records each pass has (opaque, blended, ghosts)."""
 
-    opaque: np.ndarray
-    blended: np.ndarray
-    ghosts: np.ndarray
+    records: np.ndarray
+    lengths: tuple[int, int, int]
+
+    @classmethod
+    def of_passes(cls, *passes: np.ndarray) -> FramePlan:
+        return cls(np.concatenate(passes), tuple(len(p) for p in passes))
 
     @property
     def passes(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        return self.opaque, self.blended, self.ghosts
+        """The records of each pass, in drawing order."""
+        solid, blended, _ = self.lengths
+        r = self.records
+        return r[:solid], r[solid : solid + blended], r[solid + blended :]
 
 
 def frame_camera(camera: Camera, width: int, height: int) -> Camera:
@@ -216,7 +223,7 @@ def plan_frame(
     occlusion `walk` reached ((grid, key of its first cell) from `ChunkVisibility.walk`; None: no occlusion)
     are drawn, opaque quads in row order, see-through ones and ghosts furthest from `eye` first."""
     reached, reached_lo = walk if walk is not None else _NOT_WALKED
-    *passes, counts = frame_records(
+    records, lengths, counts = frame_records(
         *table.columns(),
         _NO_PLANES if planes is None else planes,
         reached,
@@ -235,9 +242,9 @@ def plan_frame(
     stats.naive_triangles, stats.culled_triangles, stats.greedy_triangles = 2 * naive, 2 * culled_faces, 2 * quads
     if culled_faces:
         stats.saved_vs_culled = 100.0 * (1 - quads / culled_faces)
-    stats.draw_calls = len(passes[0]) + len(passes[1]) + len(passes[2])
+    stats.draw_calls = len(records)
     stats.triangles = 2 * (quads + ghost_quads)
-    return FramePlan(*passes), stats
+    return FramePlan(records, tuple(lengths.tolist())), stats
 
 
 def per_chunk_plan(table: MeshTable, view_projection: np.ndarray, settings: RenderSettings, eye, walk=None):
@@ -289,4 +296,4 @@ def per_chunk_plan(table: MeshTable, view_projection: np.ndarray, settings: Rend
     ghost = records((ghosts[k], ghosts[k].start, ghosts[k].quads) for k in back_to_front(ghosts, list(ghosts)))
     stats.draw_calls = len(solid) + len(blended) + len(ghost)
     stats.triangles = 2 * sum(int(r[:, 1].sum()) for r in (solid, blended, ghost))
-    return FramePlan(solid, blended, ghost), stats
+    return FramePlan.of_passes(solid, blended, ghost), stats

@@ -85,7 +85,7 @@ class NullRenderer:
         plan, stats = plan_frame(
             self.table, planes if settings.frustum_culling else None, camera.position, memory, walk
         )
-        stats.api_draw_calls = sum(1 for records in plan.passes if len(records)) + 2 * (len(self.lines[0]) > 0)
+        stats.api_draw_calls = sum(1 for count in plan.lengths if count) + 2 * (len(self.lines[0]) > 0)
         return stats
 
     def pick(self, x: float, y: float):

@@ -76,14 +76,11 @@ class _RecordBuffer:
 
     def write(self, plan: FramePlan) -> tuple[wgpu.GPUBuffer | None, list[int]]:
         """The buffer and the byte offset of each pass's records in it."""
-        passes = plan.passes
-        offsets, total = [], 0
-        for records in passes:
-            offsets.append(total * RECORD_BYTES)
-            total += len(records)
-        if total == 0:
+        solid, blended, _ = plan.lengths
+        offsets = [0, solid * RECORD_BYTES, (solid + blended) * RECORD_BYTES]
+        data = plan.records
+        if not len(data):
             return None, offsets
-        data = np.concatenate(passes) if sum(len(r) > 0 for r in passes) > 1 else next(r for r in passes if len(r))
         if self._buffer is None or self._buffer.size < data.nbytes:
             usage = wgpu.BufferUsage.INDIRECT | wgpu.BufferUsage.COPY_DST
             size = max(1024 * RECORD_BYTES, 1 << (data.nbytes - 1).bit_length())
@@ -262,20 +259,20 @@ class Renderer:
         pass_.set_bind_group(1, self.store.group, [0])
         pass_.set_vertex_buffer(0, self.store.quad_buffer)
         calls = 0
-        for i, (pipeline, records) in enumerate(zip(pipelines, plan.passes)):
-            if not len(records):
+        for i, (pipeline, count) in enumerate(zip(pipelines, plan.lengths)):
+            if not count:
                 continue
             pass_.set_pipeline(pipeline)
             if indirect:
-                multi_draw_indirect(pass_, buffer, offset=offsets[i], count=len(records))
+                multi_draw_indirect(pass_, buffer, offset=offsets[i], count=count)
                 calls += 1
             elif self.draw_mode == "direct":
-                for vertices, instances, first_vertex, first_instance in records.tolist():
+                for vertices, instances, first_vertex, first_instance in plan.passes[i].tolist():
                     pass_.draw(vertices, instances, first_vertex, first_instance)
-                calls += len(records)
+                calls += count
             else:
-                self._draw_per_chunk(pass_, records)
-                calls += len(records)
+                self._draw_per_chunk(pass_, plan.passes[i])
+                calls += count
         if len(pipelines) > 2 and self._line_count:
             pass_.set_vertex_buffer(0, self._line_buffer, 0, self._line_count * 28)
             for pipeline in (self.pipelines.lines, self.pipelines.hidden_lines):

@@ -708,13 +708,25 @@ def _editor_mesher_rows(world: World, repeat: int) -> list[Row]:
     requests = [MeshRequest(key, 0, blocks, light, "greedy", tables) for key, blocks, light, tables in snapshots]
     runs = max(3, repeat // 10)
     cpu = median_us(lambda: [run_mesh_job(r) for r in requests], runs, warmup=1) / 1e6
-    gpu = median_us(lambda: renderer.mesh_snapshots(snapshots), runs, warmup=1) / 1e6
+
+    def gpu_reload() -> None:
+        renderer.mesh_snapshots(snapshots)
+        renderer.mesh_queued()
+
+    gpu = median_us(gpu_reload, runs, warmup=1) / 1e6
+    renderer.mesh_snapshots(snapshots)
+    slices = []
+    while renderer.chunks_to_mesh:  # as the window meshes them: a slice of 8 ms before each frame
+        start = time.perf_counter()
+        renderer.mesh_queued(8.0)
+        slices.append((time.perf_counter() - start) * 1000)
     return [
         Row(f"  the editor's full reload of {len(keys)} chunks, light and connectivity included:", None, ""),
         Row("    CPU mesh job (greedy), one thread", len(keys) / cpu, "chunks/s"),
         Row("    GPU (culled), into the chunk store", len(keys) / gpu, "chunks/s"),
         Row("    per chunk, CPU mesh job", cpu / len(keys) * 1e6, "us"),
         Row("    per chunk, GPU", gpu / len(keys) * 1e6, "us"),
+        Row("    the window's slice of a frame for it (8 ms budget), longest", max(slices), "ms"),
     ]
 
 

@@ -7,6 +7,7 @@ from voxedit.blocks import block_id
 from voxedit.camera import Camera
 from voxedit.demo import hills_world
 from voxedit.edit import Brush
+from voxedit.packing import mesh_chunk_snapshot
 from voxedit.render import NullRenderer
 from voxedit.render_settings import RenderSettings
 
@@ -69,3 +70,27 @@ def test_the_null_renderer_meshes_what_the_gpu_would(lit_hills):
 def test_an_unknown_mesher_is_refused(lit_hills):
     with pytest.raises(ValueError, match="mesher"):
         lit_hills.session.set_mesher("quantum")
+
+
+def test_the_gpu_mesher_works_through_its_queue_in_slices(lit_hills):
+    renderer, world = lit_hills.renderer, lit_hills.session.world
+    keys = [key for key in world.chunk_keys() if key in renderer.store.entries]  # chunks that draw something
+    renderer.clear()
+
+    def snapshot(key):
+        return (key, *world.padded_chunk(*key), world.palette.tables)
+
+    renderer.mesh_snapshots([snapshot(key) for key in keys])
+    renderer.mesh_snapshots([snapshot(keys[0])])  # a newer snapshot of a queued chunk takes the older one's place
+    assert renderer.chunks_to_mesh == len(keys) > 3
+    assert renderer.mesh_queued(budget_ms=0.0) == len(keys) - 1  # one chunk a slice at least, whatever the budget
+    assert set(renderer.store.entries) == {keys[0]}
+    renderer.remove([keys[1]])  # dropped (streamed out) while it waited: never shown
+    _, blocks, light, tables = snapshot(keys[2])
+    renderer.upload(keys[2], mesh_chunk_snapshot(blocks, light, "culled", tables))  # delivered, so current: kept
+    assert renderer.chunks_to_mesh == len(keys) - 3
+    assert renderer.mesh_queued() == 0
+    assert set(renderer.store.entries) == set(keys) - {keys[1]}
+    renderer.mesh_snapshots([snapshot(keys[1])])
+    renderer.clear()  # another world: nothing of this one is meshed
+    assert renderer.chunks_to_mesh == 0 and lit_hills.session.meshes_pending == 0

@@ -121,6 +121,30 @@ def test_the_idle_frame_time_is_the_last_frames_own(qtbot, window):
     assert shown < 1000
 
 
+def test_the_window_meshes_on_the_gpu_a_slice_a_frame_and_draws_the_same(qtbot, window, monkeypatch):
+    from voxedit.render import renderer as renderer_module
+
+    session = window.session
+    session.set_mesh_method("culled")
+    qtbot.waitUntil(lambda: session.meshes_pending == 0, timeout=20_000)
+    real_clock = renderer_module.clock
+    still = real_clock()
+
+    def frame_with_still_water():
+        monkeypatch.setattr(renderer_module, "clock", lambda: still)  # the wave's phase follows the clock
+        image = next_frame(qtbot, window)
+        monkeypatch.setattr(renderer_module, "clock", real_clock)
+        return image
+
+    cpu = frame_with_still_water()
+    frames = window.viewport.frames_drawn
+    session.set_mesher("gpu")  # every chunk is queued for the GPU mesher; nothing but the frames works it off
+    assert session.meshes_pending > 3
+    qtbot.waitUntil(lambda: session.meshes_pending == 0, timeout=60_000)
+    assert window.viewport.frames_drawn > frames + 1  # frames were drawn between the slices
+    np.testing.assert_array_equal(frame_with_still_water(), cpu)
+
+
 def test_screenshot_is_written(qtbot, window, tmp_path):
     next_frame(qtbot, window)
     path = tmp_path / "shot.png"

@@ -1,7 +1,8 @@
 """The renderer: the only package that imports wgpu, and it imports no Qt. It only draws.
 
 How this layer works: its interface is upload, remove, draw and pick (and
-mesh_snapshots, meshing chunks with the compute shader). `Renderer` keeps
+mesh_snapshots and mesh_queued, meshing chunks with the compute shader a
+slice of time at a time). `Renderer` keeps
 every uploaded mesh's packed quads in one shared GPU buffer (`ChunkStore`),
 culls them against the camera's frustum and by the occlusion walk over the
 chunk grid (`occlusion`), builds the frame's draw records over arrays

@@ -45,6 +45,7 @@ class FrameStats:
     walk_ms: float = 0.0  # of which the occlusion walk
     submit_ms: float = 0.0  # time the submit took (the OpenGL backend does the frame's GL work in it)
     frame_ms: float = 0.0  # the whole frame, presenting included, set by the window
+    chunks_to_mesh: int = 0  # chunks still queued for the GPU mesher after this frame's share of it
 
     def as_dict(self) -> dict:
         return asdict(self)

@@ -47,8 +47,10 @@ class NullRenderer:
         if ghost is None and origin is None and is_chunk_key(key):
             self.visibility.set(key, mesh.connectivity)
 
+    chunks_to_mesh = 0  # snapshots are meshed as they come: nothing waits
+
     def mesh_snapshots(self, snapshots) -> None:
-        """What the renderer meshes on the GPU, meshed here on the CPU: the same culled, lit quads."""
+        """What the renderer meshes on the GPU, meshed here on the CPU at once: the same culled, lit quads."""
         for key, blocks, light, tables in snapshots:
             self.upload(key, mesh_chunk_snapshot(blocks, light, "culled", tables))
 

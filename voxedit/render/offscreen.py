@@ -31,7 +31,9 @@ class OffscreenRenderer:
     def frame_ms(
         self, camera: Camera, size: tuple[int, int], settings: RenderSettings, frames: int, time: float = 0.0
     ) -> list[float]:
-        """Wall time of `frames` frames drawn and finished on the device (no read-back), in ms."""
+        """Wall time of `frames` frames drawn and finished on the device (no read-back), in ms; chunks queued
+        for the GPU mesher are meshed first."""
+        self.renderer.mesh_queued()
         texture = self._target(size)
         times = []
         for _ in range(frames):
@@ -59,8 +61,10 @@ class OffscreenRenderer:
     ) -> tuple[np.ndarray, FrameStats]:
         """Draw one frame of `size` (width, height); returns (height x width x 4 uint8 image, stats).
 
-        Off-screen frames are repeatable: the water's phase is `time` (seconds), not the wall clock.
+        Off-screen frames are repeatable: the water's phase is `time` (seconds), not the wall clock, and
+        every chunk queued for the GPU mesher is meshed first.
         """
+        self.renderer.mesh_queued()
         texture = self._target(size)
         stats = self.renderer.draw(texture, camera, settings or RenderSettings(), cull_camera, memory, time)
         return self._read(texture, size), stats

@@ -123,6 +123,7 @@ class Renderer:
         self._line_count = 0
         self._start = clock()
         self._mesher = None  # the compute mesher, made when first asked to mesh on the GPU
+        self._to_mesh: dict = {}  # key -> (blocks, light, tables): snapshots queued for it, oldest first
         self._recorded = 0.0  # when the last pass was recorded, before its submit
         self._written: dict = {}  # id(uniform buffer) -> the bytes last written to it
         self._target_view: tuple | None = None  # (texture, its view): off-screen targets are drawn into again
@@ -144,28 +145,49 @@ class Renderer:
         self.device.queue.write_buffer(self.pipelines.palette, 0, palette_colors(colors))
 
     def upload(self, key, mesh: PackedMesh, origin=None, scale: int = 1, ghost=None) -> None:
-        """Show `mesh` under `key` from the next frame on, replacing what was there (see ChunkStore.upload)."""
+        """Show `mesh` under `key` from the next frame on, replacing what was there (see ChunkStore.upload) and
+        any snapshot of the key still queued for the GPU mesher (a mesh delivered is current)."""
+        self._to_mesh.pop(key, None)
         self.store.upload(key, mesh, origin, scale, ghost)
         if ghost is None and origin is None and is_chunk_key(key):
             self.visibility.set(key, mesh.connectivity)
 
     def mesh_snapshots(self, snapshots) -> None:
-        """Mesh chunks on the GPU and show them, replacing what their keys held: `snapshots` is a list of
-        (key, blocks, light, tables): padded 32³ snapshots as `World.padded_chunk` takes them, and the
-        world's palette tables when they were taken. The compute mesher
+        """Queue chunks to mesh on the GPU; `mesh_queued` meshes them and shows them, replacing what their keys
+        held. `snapshots` is a list of (key, blocks, light, tables): padded 32³ snapshots as
+        `World.padded_chunk` takes them, and the world's palette tables when they were taken. A newer
+        snapshot of a queued key replaces the older one in its place in the queue."""
+        for key, blocks, light, tables in snapshots:
+            self._to_mesh[key] = (blocks, light, tables)
+
+    @property
+    def chunks_to_mesh(self) -> int:
+        """Chunks queued for the GPU mesher."""
+        return len(self._to_mesh)
+
+    def mesh_queued(self, budget_ms: float | None = None) -> int:
+        """Mesh queued chunks on the GPU, oldest first, until `budget_ms` is spent (at least one; None: all of
+        them); returns how many are left. The window spends a slice of each frame on it, so a remesh of the
+        whole world shows chunk by chunk while the window answers. The compute mesher
         (`voxedit.render.gpu_mesher`, culled quads with AO and each corner's light from the uploaded light)
         leaves the quads on the GPU; only their two counts come back, to size the chunk's range, and the
         quads are copied there on the GPU. The face connectivity is worked out here on the CPU. Call it
         on the thread that owns the device."""
-        if self._mesher is None:
+        if self._to_mesh and self._mesher is None:
             from voxedit.render.gpu_mesher import GpuMesher
 
             self._mesher = GpuMesher(self.device)
-        for key, blocks, light, tables in snapshots:
+        started = clock()
+        while self._to_mesh:
+            key = next(iter(self._to_mesh))
+            blocks, light, tables = self._to_mesh.pop(key)
             mesh = self._mesher.mesh_padded(blocks, CHUNK_SIZE, light, tables=tables)
             naive = 6 * int(np.count_nonzero(blocks[1:-1, 1:-1, 1 : CHUNK_SIZE + 1]))
             self.store.copy_mesh(key, (mesh.opaque, mesh.opaque_count), (mesh.blended, mesh.blended_count), naive)
             self.visibility.set(key, chunk_connectivity(blocks, tables.opaque))
+            if budget_ms is not None and (clock() - started) * 1000 >= budget_ms:
+                break
+        return len(self._to_mesh)
 
     def set_lines(self, segments: np.ndarray, colors: np.ndarray) -> None:
         """Overlay lines from the next frame on, replacing the last ones: `segments` (n, 2, 3) world points,
@@ -183,14 +205,17 @@ class Renderer:
         self.device.queue.write_buffer(self._line_buffer, 0, data)
 
     def remove(self, keys) -> None:
-        """Forget the meshes of these keys (chunks dropped from the world, far tiles given way)."""
+        """Forget the meshes of these keys (chunks dropped from the world, far tiles given way), and their
+        snapshots queued for the GPU mesher."""
         for key in keys:
+            self._to_mesh.pop(key, None)
             self.store.remove(key)
             self.visibility.discard(key)
 
     def clear(self) -> None:
-        """Forget every mesh (another world is about to be shown)."""
+        """Forget every mesh and every queued snapshot (another world is about to be shown)."""
         self.remove(list(self.store.entries))
+        self._to_mesh.clear()
         self.visibility.clear()
 
     # ---------------------------------------------------------------- draw

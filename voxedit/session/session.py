@@ -309,7 +309,9 @@ class EditorSession(SelectionActions, PaletteActions):
 
     @property
     def meshes_pending(self) -> int:
-        return 0 if self.scheduler is None else self.scheduler.pending
+        """Chunks still being meshed: by the mesh jobs, or queued for a renderer's GPU mesher."""
+        queued = sum(getattr(r, "chunks_to_mesh", 0) for r in self._renderers)
+        return queued + (0 if self.scheduler is None else self.scheduler.pending)
 
     # ------------------------------------------------------------ streaming
     def _start_streaming(self) -> None:

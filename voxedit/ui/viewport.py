@@ -47,6 +47,7 @@ SPEED_RANGE = (1.0, 400.0)
 LEFT, RIGHT, MIDDLE = 1, 2, 3
 LOOK_BUTTONS = (RIGHT, MIDDLE)
 ORBIT_DEGREES_PER_PIXEL = 0.4
+MESH_BUDGET_MS = 8.0  # of each frame, at least, for chunks queued for the GPU mesher
 
 
 class Viewport(QtCore.QObject):
@@ -79,7 +80,8 @@ class Viewport(QtCore.QObject):
         )
         self.canvas.installEventFilter(self)
         events = session.events
-        for signal in (events.render_changed, events.meshes_ready, events.meshes_removed, events.palette_changed):
+        redraws = (events.render_changed, events.meshes_ready, events.snapshots_ready, events.meshes_removed)
+        for signal in (*redraws, events.palette_changed):
             signal.connect(self.request_draw)
         for signal in (events.selection_changed, events.paste_preview_changed, events.canvas_changed):
             signal.connect(self._on_scene_changed)
@@ -102,7 +104,12 @@ class Viewport(QtCore.QObject):
         render = session.render
         if render.occlusion_culling and self._inside_notice(self.cull_camera or session.camera):
             render = replace(render, occlusion_culling=False)  # from inside rock the walk misses what shows
-        stats = self.presenter.draw(session.camera, render, self.cull_camera, session.world.memory_stats())
+        # chunks queued for the GPU mesher take a slice of each frame: a fixed 8 ms, or half the last
+        # frame's time where frames are slow anyway (a software adapter), so a full remesh still moves on
+        budget = max(MESH_BUDGET_MS, 0.5 * self.last_stats.frame_ms)
+        stats = self.presenter.draw(session.camera, render, self.cull_camera, session.world.memory_stats(), budget)
+        if stats.chunks_to_mesh:
+            self.request_draw()
         self.frames_drawn += 1
         self.last_stats = stats
         # presenting follows this call; the frame's time is taken once the event loop is back

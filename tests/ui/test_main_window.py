@@ -145,8 +145,15 @@ def test_the_window_meshes_on_the_gpu_a_slice_a_frame_and_draws_the_same(qtbot, 
     np.testing.assert_array_equal(frame_with_still_water(), cpu)
 
 
-def test_screenshot_is_written(qtbot, window, tmp_path):
-    next_frame(qtbot, window)
+def test_screenshot_is_written_without_the_crosshair(qtbot, window, tmp_path):
+    shown = next_frame(qtbot, window)
     path = tmp_path / "shot.png"
     window.save_screenshot(str(path))
-    assert path.stat().st_size > 1000
+    shot = QtGui.QImage(str(path)).convertToFormat(QtGui.QImage.Format.Format_RGBA8888)
+    data = np.frombuffer(shot.constBits(), np.uint8, shot.sizeInBytes())
+    saved = data.reshape(shot.height(), shot.bytesPerLine() // 4, 4)[:, : shot.width()]
+    assert saved.shape == shown.shape
+    differs = np.argwhere((saved != shown).any(axis=2))
+    centre = np.array(shown.shape[:2]) // 2
+    assert len(differs) > 10 and (np.abs(differs - centre) <= 10).all()  # the crosshair's pixels, and only they
+    assert window.viewport.overlay.isVisible()

@@ -268,8 +268,15 @@ class MainWindow(QtWidgets.QMainWindow):
             self.save_screenshot(path)
 
     def save_screenshot(self, path: str) -> None:
-        """Write what the viewport shows to a PNG; a dialog says so when it cannot."""
-        if not self.viewport.canvas.grab().save(path, "PNG"):
+        """Write what the viewport shows to a PNG, without the crosshair and labels drawn over it; a dialog
+        says so when it cannot."""
+        overlay = self.viewport.overlay
+        overlay.hide()
+        try:
+            image = self.viewport.canvas.grab()
+        finally:
+            overlay.show()
+        if not image.save(path, "PNG"):
             QtWidgets.QMessageBox.warning(self, "Export Screenshot", f"Could not write {path}.")
 
     def _on_about_triggered(self) -> None:

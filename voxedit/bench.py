@@ -299,6 +299,10 @@ def lazy_open_rows(stored: int, big: int) -> list[Row]:
         rows.append(_row(f"open_world, {chunks:,} stored chunks ({size:.1f} MB file)", seconds, "s", target))
     peak = _open_peak_mib(path)
     rows.append(_row(f"  peak memory of that open ({stored:,}), above the process after imports", peak, "MiB", 500))
+    world = open_world(path)  # which chunks hold an id: what a colour's delete or opacity change asks first
+    seconds = median_us(lambda: world.chunks_using({block_id("glass")}), 3, warmup=0) / 1e6
+    rows.append(Row(f"  find the chunks holding a colour, {stored:,} chunks all in the file", seconds, "s"))
+    world.source.close()
     return rows
 
 

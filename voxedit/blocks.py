@@ -242,6 +242,9 @@ class Palette:
 
     def holds_unknown(self, voxels) -> bool:
         """Whether `voxels` (an array of ids, or one) hold an id with no entry: past the last, or removed."""
+        if isinstance(voxels, int):  # a uniform layer, as most stored chunks are: no array calls
+            free = self._tables.free_ids
+            return not 0 <= voxels < len(self._blocks) or (free.size > 0 and voxels in free)
         voxels = np.asarray(voxels)
         if voxels.size == 0:
             return False

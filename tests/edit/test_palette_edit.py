@@ -136,6 +136,30 @@ def test_a_damaged_chunk_found_while_searching_is_skipped(tmp_path):
     assert back.chunks_using({red}) == {(0, 1, 0)} and back.damaged_chunks == [(2, 1, 0)]
 
 
+def test_searching_a_big_file_reads_it_in_one_pass_and_skips_damage(tmp_path):
+    """Past a few hundred unread chunks the search reads the block layers in one pass over the file."""
+    world = World()
+    red = world.palette.add((200, 0, 0))
+    keys = [(cx, 1, cz) for cx in range(20) for cz in range(15)]
+    for cx, _, cz in keys:
+        world.set_voxel(32 * cx, 32, 32 * cz, STONE)
+    holding = {(3, 1, 4), (19, 1, 0), (7, 1, 14)}
+    for cx, _, cz in holding | {(8, 1, 8)}:
+        world.set_voxel(32 * cx + 5, 33, 32 * cz + 5, red)
+    save_world(world, tmp_path / "w.voxw")
+    connection = sqlite3.connect(tmp_path / "w.voxw")
+    connection.execute("UPDATE chunks SET blocks = x'00112233' WHERE cx = 8 AND cy = 1 AND cz = 8")
+    connection.execute("UPDATE chunks SET light = x'00112233' WHERE cx = 3 AND cy = 1 AND cz = 4")
+    connection.commit()
+    connection.close()
+    back = open_world(tmp_path / "w.voxw", skip_damaged=True)
+    assert len(back.chunk_keys()) > 256
+    # the damaged blocks are found; the damaged light is not looked at here, and is found when read
+    assert back.chunks_using({red}) == holding and back.damaged_chunks == [(8, 1, 8)]
+    assert back.memory_stats()["chunks"] == 0
+    assert back.get_voxel(32 * 3 + 5, 33, 32 * 4 + 5) == 0 and back.damaged_chunks == [(8, 1, 8), (3, 1, 4)]
+
+
 def test_a_freed_id_is_no_block_until_it_is_given_again(tmp_path):
     world = World()
     red, blue = world.palette.add((200, 0, 0)), world.palette.add((0, 0, 200))

@@ -87,11 +87,17 @@ def decode_chunk(
     outside the world, a failed checksum, a frame that is broken or of the
     wrong size, or a block id the palette does not have.
     """
+    return decode_blocks(path, key, blocks, version, palette), _decode_layer(path, key, "light", light, version)
+
+
+def decode_blocks(path, key, blocks, version: int, palette: Palette | None = None) -> np.ndarray | int:
+    """The block layer of a stored chunk alone, checked as `decode_chunk` checks it (for scans that look
+    at blocks only: which chunks hold an id)."""
     _check_place(path, key)
     block_layer = _decode_layer(path, key, "blocks", blocks, version)
     if (BUILTIN if palette is None else palette).holds_unknown(block_layer):
         raise DamagedChunkError(path, key, "it holds unknown block ids")
-    return block_layer, _decode_layer(path, key, "light", light, version)
+    return block_layer
 
 
 def _checksum(key, name: str, payload: bytes) -> int:

@@ -29,7 +29,7 @@ from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 
 from voxedit.blocks import Palette
-from voxedit.storage.chunk_codec import decode_chunk, verify_row
+from voxedit.storage.chunk_codec import decode_blocks, decode_chunk, verify_row
 from voxedit.storage.errors import DamagedChunkError, WorldFileError
 
 MAX_VALUE_BYTES = 1 << 20  # a layer is at most ~33 KB and metadata far less: anything longer is not ours
@@ -112,6 +112,19 @@ class StoredChunks:
             except sqlite3.DatabaseError as error:  # past the value limit, a malformed page
                 raise DamagedChunkError(self.label, key, f"it cannot be read: {error}") from error
         return tuple(rows[0]) if rows else None
+
+    def block_layers(self, keys: Iterable) -> Iterator[tuple[tuple, object]]:
+        """(key, block layer: a 32³ uint8 array or one id) for each of `keys` the file holds, decoded and checked
+        as `read` checks blocks (the light is left for `read`), in one pass over the table for many keys: what
+        a scan for the chunks holding an id needs. What fails is damaged, as in `read`."""
+        keys = [k for k in keys if k in self.keys]
+        for key, blocks, _ in self._rows(keys):
+            try:
+                layer = decode_blocks(self.label, key, blocks, self.version, self.palette)
+            except DamagedChunkError as error:
+                self._damaged(key, error)
+                continue
+            yield key, layer
 
     def checked_rows(self, keys: Iterable) -> Iterator[tuple[tuple, bytes, bytes]]:
         """(key, blocks, light) as stored, for each of `keys` the file holds whose checksums hold (a file of

@@ -18,7 +18,7 @@ are edits laid over its columns, read when a column is made.
 from __future__ import annotations
 
 from collections import OrderedDict
-from collections.abc import Callable, Collection, Iterable
+from collections.abc import Callable, Collection, Iterable, Iterator
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -96,6 +96,10 @@ class ChunkSource(Protocol):
     def read(self, key: ChunkKey) -> tuple[np.ndarray | int, np.ndarray | int] | None:
         """(blocks, light) of a stored chunk, each a 32³ array or one value; None when it is damaged and
         skipped (it then leaves `keys`)."""
+
+    def block_layers(self, keys: Iterable[ChunkKey]) -> Iterator[tuple[ChunkKey, np.ndarray | int]]:
+        """(key, blocks) of each stored chunk among `keys`, its light not read (a scan for the chunks holding
+        an id); a chunk damaged and skipped is left out (and leaves `keys`)."""
 
 
 _COLUMN_NEIGHBOURS = [(dx, dz) for dx in (-1, 0, 1) for dz in (-1, 0, 1)]  # light reaches no further (REACH < 32)
@@ -194,10 +198,13 @@ class World:
         found = self.chunks_holding(ids)
         wanted = np.zeros(MAX_BLOCKS, bool)
         wanted[[int(i) for i in ids]] = True
-        unread = [k for k in self._stored if k not in self._chunks] if self._lazy else self.override_keys()
-        for key in unread:
-            layers = self.source.read(key) if self._lazy else (self.stored_override(key),)
-            if layers is not None and layers[0] is not None and wanted[layers[0]].any():
+        if self._lazy:
+            unread = [k for k in self._stored if k not in self._chunks]
+            layers = self.source.block_layers(unread)  # blocks only, in one pass over the file
+        else:
+            layers = ((key, self.stored_override(key)) for key in self.override_keys())
+        for key, layer in layers:
+            if layer is not None and wanted[layer].any():
                 found.add(key)
         return found
 

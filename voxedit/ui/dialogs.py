@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from PySide6 import QtGui, QtWidgets
+from contextlib import contextmanager
+
+from PySide6 import QtCore, QtGui, QtWidgets
 
 Buttons = QtWidgets.QDialogButtonBox.StandardButton
 
@@ -42,3 +44,13 @@ def make_action(parent, name: str, text: str, shortcut: str, slot) -> QtGui.QAct
     action.setShortcut(QtGui.QKeySequence(shortcut))
     action.triggered.connect(lambda *_: slot())
     return action
+
+
+@contextmanager
+def busy_cursor():
+    """The wait cursor while a change that may take a moment (a search of a big world's file) runs."""
+    QtWidgets.QApplication.setOverrideCursor(QtCore.Qt.CursorShape.WaitCursor)
+    try:
+        yield
+    finally:
+        QtWidgets.QApplication.restoreOverrideCursor()

@@ -14,7 +14,7 @@ from PySide6 import QtCore, QtGui, QtWidgets
 from voxedit.blocks import MAX_LIGHT, Block, hex_colour
 from voxedit.session import BrushSettings, EditorSession
 from voxedit.storage import PaletteFileError
-from voxedit.ui.dialogs import add_buttons
+from voxedit.ui.dialogs import add_buttons, busy_cursor
 
 SWATCH = 30
 PALETTE_FILTER = "GIMP palette (*.gpl);;MagicaVoxel palette (*.png)"
@@ -198,11 +198,8 @@ class PalettePanel(QtWidgets.QWidget):
         block_id = self.current_id()
         if block_id is None:
             return
-        QtWidgets.QApplication.setOverrideCursor(QtCore.Qt.CursorShape.WaitCursor)
-        try:
+        with busy_cursor():
             used = self.session.colour_in_use(block_id)
-        finally:
-            QtWidgets.QApplication.restoreOverrideCursor()
         replacement = None
         if used:
             replacement = ask_replacement(self, self.session, block_id)
@@ -211,8 +208,10 @@ class PalettePanel(QtWidgets.QWidget):
         self._attempt(lambda: self.session.delete_colour(block_id, replacement))
 
     def _attempt(self, change) -> None:
+        """Make a palette change (it may search a big world's stored chunks: a busy cursor meanwhile)."""
         try:
-            change()
+            with busy_cursor():
+                change()
         except ValueError as error:
             QtWidgets.QMessageBox.warning(self, "Palette", str(error))
 

@@ -56,6 +56,43 @@ def test_closed_scheduler_ignores_changes():
     assert batches == []
 
 
+def test_a_big_change_keeps_only_a_few_snapshots_in_flight_and_arrives_whole(monkeypatch):
+    world = World()
+    keys = [(cx, 1, cz) for cx in range(6) for cz in range(5)]
+    for cx, _, cz in keys:
+        world.set_voxel(32 * cx + 3, 40, 32 * cz + 3, "stone")
+    executor = DeferredExecutor()
+    batches = []
+    scheduler = MeshScheduler(world, executor, batches.append, in_flight=4)
+    snapshots = []
+    padded_chunk = world.padded_chunk
+    monkeypatch.setattr(world, "padded_chunk", lambda *key: snapshots.append(key) or padded_chunk(*key))
+    scheduler.request(keys)
+    assert len(executor.queue) == 4 and len(snapshots) == 4  # the rest waits as keys, not as snapshots
+    assert scheduler.pending == len(keys)
+    world.set_voxel(32 * 5 + 3, 41, 32 * 4 + 3, "dirt")  # a later change of a chunk still waiting
+    executor.run_next()
+    assert len(executor.queue) == 4 and len(snapshots) == 5  # one back, the next one out
+    executor.run_all()
+    assert scheduler.pending == 0 and len(snapshots) == len(keys) + 1  # and the dirt's chunk again
+    assert set(batches[0]) == set(keys)  # the big change, whole and first
+    assert batches[0][(5, 1, 4)].mesh.culled_faces == 10  # snapshot when sent out: the dirt is in it too
+
+
+def test_a_closed_scheduler_delivers_nothing_more():
+    world = World()
+    world.set_voxel(3, 40, 3, "stone")
+    world.set_voxel(35, 40, 3, "stone")
+    executor = DeferredExecutor()
+    batches = []
+    scheduler = MeshScheduler(world, executor, batches.append, in_flight=1)
+    scheduler.request([(0, 1, 0), (1, 1, 0)])
+    assert len(executor.queue) == 1
+    scheduler.close()  # the world is replaced while its chunks are meshed
+    executor.run_all()
+    assert batches == []
+
+
 def test_an_air_chunk_gets_an_empty_mesh_without_a_job():
     world = World()
     executor = DeferredExecutor()

@@ -122,6 +122,29 @@ def test_pool_jobs_run_off_the_main_thread(qtbot):
     assert threads[0] != threading.get_ident()
 
 
+def test_a_finished_pool_job_keeps_nothing_of_its_inputs(qtbot):
+    """A mesh job holds its chunk's snapshot: once it is back, the snapshot must be freed (it once stayed, and
+    every remesh of a big world kept hundreds of megabytes)."""
+    import gc
+    import weakref
+
+    def runnables() -> int:
+        return sum(isinstance(o, QtCore.QRunnable) for o in gc.get_objects())
+
+    before = runnables()
+    executor = QThreadPoolExecutor()
+    snapshots, results = [], []
+    for _ in range(50):
+        snapshot = np.zeros((34, 34, 34), np.uint8)
+        snapshots.append(weakref.ref(snapshot))
+        executor.submit(lambda s=snapshot: int(s.sum()), results.append)
+        del snapshot
+    qtbot.waitUntil(lambda: len(results) == 50, timeout=10_000)
+    gc.collect()
+    assert executor.jobs_out == 0 and not any(ref() is not None for ref in snapshots)
+    assert runnables() == before  # the pool deleted each runnable once it had run
+
+
 def test_a_failed_pool_job_reaches_its_owner_on_the_main_thread(qtbot):
     executor = QThreadPoolExecutor()
     failed = []

@@ -2,7 +2,11 @@
 
 On the main thread the scheduler snapshots a chunk with the border it needs
 (blocks and light, `World.padded_chunk`) and its version. A worker meshes
-and packs the copy; the numba kernel releases the GIL. Back on the main
+and packs the copy; the numba kernel releases the GIL. Only a few jobs are
+in flight at a time: the rest of a big change (a colour's opacity in a
+world of thousands of chunks) waits as keys, and each is snapshot as a job
+finishes, so snapshots cost memory only for the jobs running and the main
+thread takes them a few at a time between events, not all at once. Back on the main
 thread a result is kept only if the chunk's version is still the one it was
 made from. The results of one change are delivered together, so a frame
 never shows half an edit. A job that fails is tried once more; if it fails
@@ -14,6 +18,7 @@ wait behind a broken one.
 from __future__ import annotations
 
 import logging
+from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Protocol
@@ -109,6 +114,7 @@ class MeshScheduler:
         method: str = "greedy",
         retries: int = 1,
         snapshots: Callable[[list], None] | None = None,
+        in_flight: int = 64,
     ):
         self.world = world
         self.executor = executor
@@ -116,11 +122,19 @@ class MeshScheduler:
         self.method = method
         self.retries = retries
         self.snapshots = snapshots
+        self.max_in_flight = in_flight  # jobs submitted and not yet back: enough to keep every worker busy
         self._batches: list[dict] = []  # each: {"waiting": set of keys, "results": {}}
+        self._queued: deque = deque()  # (batch, key) not snapshot yet, in the order asked
+        self._in_flight = 0
+        self._submitting = False
         world.add_listener(self._on_world_changed)
 
     def close(self) -> None:
+        """Stop following the world (it is being replaced): nothing queued is meshed, and results of jobs still
+        out are dropped, so no mesh of this world reaches whoever shows the next."""
         self.world.remove_listener(self._on_world_changed)
+        self._queued.clear()
+        self._batches.clear()
 
     def _on_world_changed(self, change) -> None:
         self.request(change.remesh)
@@ -143,11 +157,26 @@ class MeshScheduler:
         for key in keys:
             if self.world.surely_empty(key):  # air in and around it: no faces, no job
                 self._done(batch, MeshResult(key, self.world.chunk_version(key), empty_mesh()))
-                continue
-            blocks, light = self.world.padded_chunk(*key)
-            version = self.world.chunk_version(key)
-            request = MeshRequest(key, version, blocks, light, self.method, self.world.palette.tables)
-            self._submit(batch, request, self.retries)
+            else:
+                self._queued.append((batch, key))
+        self._submit_queued()
+
+    def _submit_queued(self) -> None:
+        """Snapshot and submit queued chunks while fewer than `max_in_flight` jobs are out. A job that ends
+        at once (a synchronous executor) comes back here from inside the loop; the loop goes on instead."""
+        if self._submitting:
+            return
+        self._submitting = True
+        try:
+            while self._queued and self._in_flight < self.max_in_flight:
+                batch, key = self._queued.popleft()
+                blocks, light = self.world.padded_chunk(*key)
+                version = self.world.chunk_version(key)
+                request = MeshRequest(key, version, blocks, light, self.method, self.world.palette.tables)
+                self._in_flight += 1
+                self._submit(batch, request, self.retries)
+        finally:
+            self._submitting = False
 
     def _hand_over(self, keys) -> None:
         """Snapshots of the change's chunks to the GPU mesher, and empty meshes for the chunks surely empty."""
@@ -166,16 +195,22 @@ class MeshScheduler:
     def _submit(self, batch: dict, request: MeshRequest, tries_left: int) -> None:
         self.executor.submit(
             lambda: _mesh_unless_stale(request, self.world.chunk_version),
-            lambda result: self._done(batch, result),
+            lambda result: self._returned(batch, result),
             lambda error: self._failed(batch, request, error, tries_left),
         )
+
+    def _returned(self, batch: dict, result: MeshResult) -> None:
+        """A job is back: take its result, and send the next queued chunk out in its place."""
+        self._in_flight -= 1
+        self._done(batch, result)
+        self._submit_queued()
 
     def _failed(self, batch: dict, request: MeshRequest, error: BaseException, tries_left: int) -> None:
         if tries_left > 0:
             self._submit(batch, request, tries_left - 1)
             return
         log.error("meshing chunk %s failed; it keeps its previous mesh", request.key, exc_info=error)
-        self._done(batch, MeshResult(request.key, STALE, None))
+        self._returned(batch, MeshResult(request.key, STALE, None))
 
     def _done(self, batch: dict, result: MeshResult) -> None:
         batch["waiting"].discard(result.key)

@@ -1,6 +1,15 @@
-"""The QThreadPool executor: mesh jobs on pool threads, their results back on the main thread."""
+"""The QThreadPool executor: mesh jobs on pool threads, their results back on the main thread.
+
+The pool deletes each runnable once it has run (auto-delete). A runnable
+carries only its job and a number; the callbacks wait on the main thread
+under that number, with the runnable itself, so that the garbage collector
+never takes a runnable the pool has yet to run, and nothing of a finished
+job (a chunk's snapshot, its callbacks) stays behind.
+"""
 
 from __future__ import annotations
+
+from itertools import count
 
 from PySide6 import QtCore
 
@@ -10,33 +19,34 @@ from voxedit.jobs.mesh_jobs import report_failure
 class _Relay(QtCore.QObject):
     """Lives on the main thread; a signal emitted from a worker reaches it queued."""
 
-    finished = QtCore.Signal(object, object, object)  # the runnable, its result, the exception it raised
+    finished = QtCore.Signal(object, object, object)  # the job's number, its result, the exception it raised
 
-    def __init__(self, running: set):
+    def __init__(self):
         super().__init__()
-        self._running = running
+        self.waiting: dict = {}  # number -> (runnable, done, failed) of every job submitted and not back
         self.finished.connect(self._on_finished)
 
     @QtCore.Slot(object, object, object)
-    def _on_finished(self, runnable, result, error) -> None:
-        self._running.discard(runnable)
+    def _on_finished(self, number, result, error) -> None:
+        _, done, failed = self.waiting.pop(number)
         if error is None:
-            runnable.done(result)
+            done(result)
         else:
-            report_failure(runnable.failed, error)
+            report_failure(failed, error)
 
 
 class _Job(QtCore.QRunnable):
-    def __init__(self, job, done, failed, relay: _Relay):
+    def __init__(self, number: int, job, relay: _Relay):
         super().__init__()
-        self._job, self.done, self.failed, self._relay = job, done, failed, relay
+        self._number, self._job, self._relay = number, job, relay
 
     def run(self) -> None:
+        job, self._job = self._job, None  # the job holds its inputs (a chunk's snapshot): let them go once run
         try:
-            result, error = self._job(), None
+            result, error = job(), None
         except Exception as exc:  # noqa: BLE001 - a worker must never take the pool down: the owner hears of it
             result, error = None, exc
-        self._relay.finished.emit(self, result, error)
+        self._relay.finished.emit(self._number, result, error)
 
 
 class QThreadPoolExecutor:
@@ -44,16 +54,20 @@ class QThreadPoolExecutor:
 
     def __init__(self, pool: QtCore.QThreadPool | None = None):
         self.pool = pool or QtCore.QThreadPool.globalInstance()
-        # runnables are kept until they report back: one the garbage collector took would never run
-        self._running: set = set()
-        self._relay = _Relay(self._running)
+        self._relay = _Relay()
+        self._numbers = count()
 
     def submit(self, job, done, failed=None) -> None:
         """Run `job` on the pool; `done(result)` or `failed(error)` (logged when None) on the main thread."""
-        runnable = _Job(job, done, failed, self._relay)
-        runnable.setAutoDelete(False)
-        self._running.add(runnable)
+        number = next(self._numbers)
+        runnable = _Job(number, job, self._relay)
+        self._relay.waiting[number] = (runnable, done, failed)
         self.pool.start(runnable)
+
+    @property
+    def jobs_out(self) -> int:
+        """Jobs submitted whose results have not come back yet."""
+        return len(self._relay.waiting)
 
     def wait(self, msecs: int = 30_000) -> bool:
         """Block until queued jobs finish (tests only)."""

@@ -4,7 +4,7 @@ import threading
 
 import numpy as np
 import pytest
-from PySide6 import QtCore, QtGui
+from PySide6 import QtCore, QtGui, QtWidgets
 
 from voxedit.blocks import block_id
 from voxedit.camera import Camera
@@ -33,6 +33,16 @@ def test_click_adds_a_block_on_the_face_under_the_cursor(qtbot, window):
     click(qtbot, window)
     qtbot.waitUntil(lambda: window.session.world.get_voxel(8, 11, 8) == STONE, timeout=5_000)
     assert window.history.stack.count() == 1
+
+
+def test_the_brush_preview_follows_the_pointer_and_goes_when_it_leaves(qtbot, window):
+    canvas = window.viewport.canvas
+    qtbot.mouseMove(canvas, centre(window))
+    qtbot.waitUntil(lambda: window.session.render.preview is not None, timeout=5_000)
+    QtWidgets.QApplication.sendEvent(canvas, QtCore.QEvent(QtCore.QEvent.Type.Leave))
+    qtbot.waitUntil(lambda: window.session.render.preview is None, timeout=5_000)
+    window.session.set_camera(window.session.camera.moved(1, 0, 0))  # flying on does not bring it back
+    assert window.session.render.preview is None
 
 
 def test_palette_choice_changes_what_is_placed(qtbot, window):

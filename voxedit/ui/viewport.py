@@ -76,7 +76,8 @@ class Viewport(QtCore.QObject):
         self._pointer: tuple[float, float] | None = None
         self._last_tick = time.perf_counter()
         self.canvas.add_event_handler(
-            self._on_canvas_event, "key_down", "key_up", "pointer_down", "pointer_move", "pointer_up", "wheel"
+            self._on_canvas_event,
+            *("key_down", "key_up", "pointer_down", "pointer_move", "pointer_up", "pointer_leave", "wheel"),
         )
         self.canvas.installEventFilter(self)
         events = session.events
@@ -152,6 +153,9 @@ class Viewport(QtCore.QObject):
             self._drag = None
         elif kind == "wheel":
             self._on_wheel(event)
+        elif kind == "pointer_leave" and self._drag is None:
+            self._pointer = None  # the preview shows where a click would act: with the pointer gone, nowhere
+            self.session.set_preview(None)
 
     def _on_pointer_down(self, event: dict) -> None:
         button, x, y = event.get("button"), event["x"], event["y"]

@@ -137,11 +137,12 @@ def test_the_window_meshes_on_the_gpu_a_slice_a_frame_and_draws_the_same(qtbot, 
         return image
 
     cpu = frame_with_still_water()
+    monkeypatch.setattr(window.viewport, "mesh_budget_ms", lambda: 0.0)  # one chunk a frame, however fast
     frames = window.viewport.frames_drawn
     session.set_mesher("gpu")  # every chunk is queued for the GPU mesher; nothing but the frames works it off
     assert session.meshes_pending > 3
     qtbot.waitUntil(lambda: session.meshes_pending == 0, timeout=60_000)
-    assert window.viewport.frames_drawn > frames + 1  # frames were drawn between the slices
+    assert window.viewport.frames_drawn > frames + 3  # frames were drawn between the slices
     np.testing.assert_array_equal(frame_with_still_water(), cpu)
 
 

@@ -105,16 +105,19 @@ class Viewport(QtCore.QObject):
         render = session.render
         if render.occlusion_culling and self._inside_notice(self.cull_camera or session.camera):
             render = replace(render, occlusion_culling=False)  # from inside rock the walk misses what shows
-        # chunks queued for the GPU mesher take a slice of each frame: a fixed 8 ms, or half the last
-        # frame's time where frames are slow anyway (a software adapter), so a full remesh still moves on
-        budget = max(MESH_BUDGET_MS, 0.5 * self.last_stats.frame_ms)
-        stats = self.presenter.draw(session.camera, render, self.cull_camera, session.world.memory_stats(), budget)
+        memory = session.world.memory_stats()
+        stats = self.presenter.draw(session.camera, render, self.cull_camera, memory, self.mesh_budget_ms())
         if stats.chunks_to_mesh:
             self.request_draw()
         self.frames_drawn += 1
         self.last_stats = stats
         # presenting follows this call; the frame's time is taken once the event loop is back
         QtCore.QTimer.singleShot(0, lambda: self._on_frame_presented(stats, started))
+
+    def mesh_budget_ms(self) -> float:
+        """The slice of a frame for chunks queued for the GPU mesher: a fixed 8 ms, or half the last frame's
+        time where frames are slow anyway (a software adapter), so a full remesh still moves on."""
+        return max(MESH_BUDGET_MS, 0.5 * self.last_stats.frame_ms)
 
     def _on_frame_presented(self, stats: FrameStats, started: float) -> None:
         stats.frame_ms = (time.perf_counter() - started) * 1000

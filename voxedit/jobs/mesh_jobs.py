@@ -6,9 +6,9 @@ and packs the copy; the numba kernel releases the GIL. Only a few jobs are
 in flight at a time: the rest of a big change (a colour's opacity in a
 world of thousands of chunks) waits as keys, and each is snapshot as a job
 finishes, so snapshots cost memory only for the jobs running and the main
-thread takes them a few at a time between events, not all at once. Back on the main
-thread a result is kept only if the chunk's version is still the one it was
-made from. The results of one change are delivered together, so a frame
+thread takes them a few at a time between events, not all at once. Back on
+the main thread a result is kept only if the chunk's version is still the
+one it was made from. The results of one change are delivered together, so a frame
 never shows half an edit. A job that fails is tried once more; if it fails
 again the error is logged (the window shows it), the chunk keeps its
 previous mesh, and the batch completes without it, so later batches never

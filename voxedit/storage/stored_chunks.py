@@ -117,26 +117,32 @@ class StoredChunks:
         """(key, block layer: a 32³ uint8 array or one id) for each of `keys` the file holds, decoded and checked
         as `read` checks blocks (the light is left for `read`), in one pass over the table for many keys: what
         a scan for the chunks holding an id needs. What fails is damaged, as in `read`."""
-        keys = [k for k in keys if k in self.keys]
-        for key, blocks, _ in self._rows(keys):
-            try:
-                layer = decode_blocks(self.label, key, blocks, self.version, self.palette)
-            except DamagedChunkError as error:
-                self._damaged(key, error)
-                continue
-            yield key, layer
+
+        def decode(key, blocks, _light):
+            return decode_blocks(self.label, key, blocks, self.version, self.palette)
+
+        return ((key, layer) for key, _, _, layer in self._checked(keys, decode))
 
     def checked_rows(self, keys: Iterable) -> Iterator[tuple[tuple, bytes, bytes]]:
         """(key, blocks, light) as stored, for each of `keys` the file holds whose checksums hold (a file of
         format 2 or later: format-1 rows have none); what fails is damaged, as in `read`."""
+
+        def verify(key, blocks, light):
+            verify_row(self.label, key, blocks, light)
+
+        return ((key, blocks, light) for key, blocks, light, _ in self._checked(keys, verify))
+
+    def _checked(self, keys: Iterable, check: Callable) -> Iterator[tuple[tuple, bytes, bytes, object]]:
+        """(key, blocks, light, what `check(key, blocks, light)` returns) for each of `keys` the file holds;
+        a row `check` finds damaged (DamagedChunkError) is skipped as damaged, as in `read`."""
         keys = [k for k in keys if k in self.keys]
         for key, blocks, light in self._rows(keys):
             try:
-                verify_row(self.label, key, blocks, light)
+                checked = check(key, blocks, light)
             except DamagedChunkError as error:
                 self._damaged(key, error)
                 continue
-            yield key, blocks, light
+            yield key, blocks, light, checked
 
     def _rows(self, keys: list) -> Iterator[tuple[tuple, bytes, bytes]]:
         if len(keys) <= _BULK:

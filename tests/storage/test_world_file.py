@@ -15,8 +15,17 @@ import numpy as np
 import pytest
 import zstandard
 
+from tests.storage.sealing import reseal
 from voxedit.blocks import block_id
-from voxedit.storage import FORMAT_VERSION, WorldDocument, WorldFileError, open_document, open_world, save_world
+from voxedit.storage import (
+    FORMAT_VERSION,
+    WorldDocument,
+    WorldFileError,
+    open_document,
+    open_world,
+    save_world,
+    world_file,
+)
 from voxedit.world import World
 from voxedit.world.chunk import SKY_LIGHT
 
@@ -75,7 +84,7 @@ def test_opened_world_keeps_lighting_correctly_after_edits(tmp_path):
     assert_same_world(world, back)
 
 
-def test_saving_writes_only_changed_chunks(tmp_path):
+def test_saving_writes_only_changed_chunks(tmp_path, monkeypatch):
     world = sample_world()
     path = tmp_path / "w.voxw"
     document = followed(world)
@@ -83,16 +92,14 @@ def test_saving_writes_only_changed_chunks(tmp_path):
     assert not document.modified
     world.set_voxel(60, 10, 60, "stone")
     assert document.unsaved == {(1, 0, 1)}
-    connection = sqlite3.connect(path)
-    connection.execute(
-        "CREATE TRIGGER count_writes AFTER INSERT ON chunks BEGIN "
-        "INSERT OR REPLACE INTO meta VALUES ('writes', coalesce((SELECT value FROM meta "
-        "WHERE key = 'writes'), 0) + 1); END"
+    written = []
+    write_chunk = world_file._write_chunk
+    monkeypatch.setattr(
+        world_file, "_write_chunk", lambda c, z, w, key, chunk: written.append(key) or write_chunk(c, z, w, key, chunk)
     )
-    connection.commit()
-    connection.close()
+    inode = path.stat().st_ino
     save_world(world, path, document=document)
-    assert sqlite3.connect(path).execute("SELECT value FROM meta WHERE key = 'writes'").fetchone()[0] == "1"
+    assert written == [(1, 0, 1)] and path.stat().st_ino == inode  # into the file, that chunk alone
     assert open_world(path).get_voxel(60, 10, 60) == STONE
 
 
@@ -209,6 +216,7 @@ def test_newer_format_and_other_databases_are_rejected(tmp_path):
     save_world(sample_world(), path)
     connection = sqlite3.connect(path)
     connection.execute("UPDATE meta SET value = ? WHERE key = 'format'", (str(FORMAT_VERSION + 1),))
+    reseal(connection)
     connection.commit()
     connection.close()
     with pytest.raises(WorldFileError, match="newer voxedit"):
@@ -379,7 +387,10 @@ def test_a_file_whose_tables_run_sql_or_make_giant_values_is_refused_quickly(tmp
 
 
 def test_text_that_is_not_utf8_is_damage_like_any_other(tmp_path):
-    table = "CREATE TABLE chunks (cx, cy, cz, blocks, light);"
+    table = (
+        "CREATE TABLE chunks (cx INTEGER NOT NULL, cy INTEGER NOT NULL, cz INTEGER NOT NULL,"
+        " blocks BLOB NOT NULL, light BLOB NOT NULL, PRIMARY KEY (cx, cy, cz));"
+    )
     bad_meta = hostile_file(tmp_path / "m.voxw", table, {"camera": "{}"})
     connection = sqlite3.connect(bad_meta)
     connection.execute("UPDATE meta SET value = CAST(x'7b2278223a2022ff227d' AS TEXT) WHERE key = 'camera'")
@@ -474,13 +485,15 @@ def test_a_chunk_of_a_generated_world_cleared_to_air_under_open_sky_is_kept(tmp_
     assert not open_world(tmp_path / "g.voxw").get_region(lo, (32, lo[1] + 32, 32)).any()
 
 
-def test_a_format_2_file_is_saved_into_incrementally_and_marked_format_3(tmp_path):
-    """Format 3 only lets a palette have free ids: the chunk rows are format 2's and stay as they are."""
+def test_a_format_2_file_is_saved_into_incrementally_and_marked_the_current_format(tmp_path):
+    """Formats 3 and 4 only let a palette have free ids and checksum the metadata: the chunk rows are format
+    2's and stay as they are."""
     world = sample_world()
     path = tmp_path / "w.voxw"
     save_world(world, path, document=followed(world))
     connection = sqlite3.connect(path)
     connection.execute("UPDATE meta SET value = '2' WHERE key = 'format'")
+    connection.execute("DELETE FROM meta WHERE key IN ('checksums', 'world_id', 'save_id')")  # as format 2 wrote it
     connection.commit()
     rows = dict(((r[0], r[1], r[2]), r[3:]) for r in connection.execute("SELECT * FROM chunks"))
     connection.close()
@@ -491,7 +504,7 @@ def test_a_format_2_file_is_saved_into_incrementally_and_marked_format_3(tmp_pat
     save_world(back, path, document=document)
     assert path.stat().st_ino == inode  # saved into, not written whole beside it and renamed
     connection = sqlite3.connect(path)
-    assert connection.execute("SELECT value FROM meta WHERE key = 'format'").fetchone()[0] == str(FORMAT_VERSION) == "3"
+    assert connection.execute("SELECT value FROM meta WHERE key = 'format'").fetchone()[0] == str(FORMAT_VERSION) == "4"
     after = dict(((r[0], r[1], r[2]), r[3:]) for r in connection.execute("SELECT * FROM chunks"))
     connection.close()
     changed = {k for k in rows if rows[k] != after[k]}

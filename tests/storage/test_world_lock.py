@@ -130,3 +130,33 @@ def test_a_save_as_over_a_file_another_process_is_saving_harms_neither(tmp_path,
     expected = np.full((8, 8, 8), 7 if n is None else 1 + n % 5, np.uint8)
     np.testing.assert_array_equal(world.get_region((0, 0, 0), (8, 8, 8)), expected)
     assert refused > 0 or locked == "unlocked"  # bare saves may happen never to meet
+
+
+def test_a_second_name_of_the_same_file_is_refused_as_the_first_is(holder, tmp_path):
+    """A hard link gives the held file a second name and a lock file of its own beside it: the file's own
+    lock still refuses the second editor, names the first, and leaves the read-only copy to it."""
+    path, process = holder
+    (tmp_path / "elsewhere").mkdir()
+    other_name = tmp_path / "elsewhere" / "same.voxw"
+    os.link(path, other_name)
+    with pytest.raises(WorldLockedError, match=f"process {process.pid}") as refused:
+        lock_world(other_name)
+    assert "read-only copy" in str(refused.value)
+    with pytest.raises(WorldLockedError):
+        save_world(small_world(0), other_name)  # a save takes the lock for its length: refused too
+    assert open_world(other_name).get_voxel(1, 1, 1) == STONE
+    assert sorted(p.name for p in other_name.parent.iterdir()) == ["same.voxw"]
+
+
+def test_the_lock_follows_the_file_a_save_writes_anew(tmp_path):
+    path = tmp_path / "w.voxw"
+    save_world(small_world(), path)
+    lock = lock_world(path)
+    inode = path.stat().st_ino
+    save_world(small_world(0), path)  # complete: a new file renamed into place
+    assert path.stat().st_ino != inode
+    os.link(path, tmp_path / "link.voxw")
+    with pytest.raises(WorldLockedError, match=f"process {os.getpid()}"):
+        lock_world(tmp_path / "link.voxw")
+    lock.release()
+    lock_world(tmp_path / "link.voxw").release()

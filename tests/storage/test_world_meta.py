@@ -7,6 +7,7 @@ import sqlite3
 
 import pytest
 
+from tests.storage.sealing import reseal
 from voxedit.camera import Camera
 from voxedit.storage import MetadataWarning, WorldDocument, WorldFileError, open_document, open_world, save_world
 from voxedit.storage.world_meta import OVERLAYS, RENDER_FIELDS
@@ -24,6 +25,7 @@ def world_file(tmp_path, **raw):
     save_world(world, path, document=WorldDocument(metadata={"camera": CAMERA, "render": RENDER}))
     connection = sqlite3.connect(path)
     connection.executemany("INSERT OR REPLACE INTO meta VALUES (?, ?)", raw.items())
+    reseal(connection)
     connection.commit()
     connection.close()
     return path

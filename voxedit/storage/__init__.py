@@ -11,8 +11,8 @@ read from a private snapshot, so the other editor's saves never show in it.
 """
 
 from voxedit.storage.chunk_codec import decode_chunk
-from voxedit.storage.document import WorldDocument
-from voxedit.storage.errors import DamagedChunkError, WorldFileError, WorldLockedError
+from voxedit.storage.document import FileIdentity, WorldDocument
+from voxedit.storage.errors import DamagedChunkError, WorldFileError, WorldLockedError, WorldReplacedError
 from voxedit.storage.palette_files import PaletteFileError, read_palette, write_palette
 from voxedit.storage.stored_chunks import StoredChunks
 from voxedit.storage.vox_import import ImportResult, export_vox, import_vox, read_vox_clip
@@ -22,6 +22,7 @@ from voxedit.storage.world_file import (
     open_copy,
     open_document,
     open_world,
+    read_file_ids,
     save_world,
     stored_keys,
 )
@@ -32,6 +33,7 @@ __all__ = [
     "FORMAT_VERSION",
     "SUFFIX",
     "DamagedChunkError",
+    "FileIdentity",
     "ImportResult",
     "MetadataWarning",
     "PaletteFileError",
@@ -40,6 +42,7 @@ __all__ = [
     "WorldFileError",
     "WorldLock",
     "WorldLockedError",
+    "WorldReplacedError",
     "decode_chunk",
     "export_vox",
     "import_vox",
@@ -47,6 +50,7 @@ __all__ = [
     "open_copy",
     "open_document",
     "open_world",
+    "read_file_ids",
     "read_palette",
     "read_vox_clip",
     "save_world",

@@ -2,8 +2,9 @@
 
 Every failure to read or write a world file is a WorldFileError. Two kinds
 say more: a DamagedChunkError names the chunk, so a reader can skip it and go
-on, and a WorldLockedError says who holds the file, so the editor can offer a
-read-only copy instead.
+on, a WorldLockedError says who holds the file, so the editor can offer a
+read-only copy instead, and a WorldReplacedError says that the file at the
+world's path is another one now, so the editor can ask before saving over it.
 """
 
 from __future__ import annotations
@@ -33,3 +34,16 @@ class WorldLockedError(WorldFileError):
         )
         self.path = str(path)
         self.holder = holder
+
+
+class WorldReplacedError(WorldFileError):
+    """The file at the world's path is no longer the one it was opened from or last saved to: a sync
+    client, a checkout or a copy replaced it. A save writes nothing then: saving over it takes
+    `save_world(..., overwrite=True)`, which writes the whole world in its place, or another path."""
+
+    def __init__(self, path):
+        super().__init__(
+            f"{path} was replaced by another program since this world was opened or last saved; nothing was "
+            "written: overwrite it with the whole world, or save under another name"
+        )
+        self.path = str(path)

@@ -6,12 +6,22 @@ and decodes one chunk (`decode_chunk`: bounded, checksummed) the first time
 the world needs it, so a world of a million chunks opens in about a second
 and costs memory only for what is looked at.
 
-The connection sees the file as it is on disk. That is the world as loaded,
-as long as nobody else writes the file: the editor holding the file's lock
-only writes chunks it holds in memory, and after each save the source
-follows the file the world was saved to (`follow_save`). A read-only copy of
-a file another editor holds is read from a private snapshot instead
+The connection stays open on the file as it was opened, so when a sync
+client or a checkout renames another file over the path, the chunks not
+read yet still come from the world's own file, never from the one that
+replaced it. Nobody else writes that file: the editor holding the file's
+lock only writes chunks it holds in memory, and after each save the source
+follows the file the world was saved to (`follow_save`). A file copied over
+in place (the same inode, another world's rows) cannot be read around: each
+read checks that the file still holds the save it was opened at (its
+`save_id`), and a chunk read after that is a WorldReplacedError (damaged,
+with `skip_damaged`), never another world's chunk. A read-only copy of a
+file another editor holds is read from a private snapshot instead
 (`voxedit.storage.world_file.open_copy`).
+
+No statement run here or by a save may run SQL the file brings: the
+connections deny, through SQLite's authorizer, every access made by a
+trigger or a view (see `deny_file_sql`).
 
 A key that is not a chunk of the world (a text or real coordinate, a chunk
 above or below it) is found when the index is read; a chunk whose bytes are
@@ -23,6 +33,8 @@ connection safe all the same.
 
 from __future__ import annotations
 
+import json
+import os
 import sqlite3
 import threading
 from collections.abc import Callable, Iterable, Iterator
@@ -30,7 +42,7 @@ from pathlib import Path
 
 from voxedit.blocks import Palette
 from voxedit.storage.chunk_codec import decode_blocks, decode_chunk, verify_row
-from voxedit.storage.errors import DamagedChunkError, WorldFileError
+from voxedit.storage.errors import DamagedChunkError, WorldFileError, WorldReplacedError
 
 MAX_VALUE_BYTES = 1 << 20  # a layer is at most ~33 KB and metadata far less: anything longer is not ours
 _GOOD_KEY = "typeof(cx) = 'integer' AND typeof(cy) = 'integer' AND typeof(cz) = 'integer' AND cy BETWEEN 0 AND 7"
@@ -40,14 +52,53 @@ _BULK = 256
 
 
 def connect_read_only(path: Path) -> sqlite3.Connection:
-    """A read-only connection that reads no value past MAX_VALUE_BYTES and hands text back as bytes."""
+    """A read-only connection that reads no value past MAX_VALUE_BYTES, hands text back as bytes and runs no
+    SQL of the file's own."""
     try:
         connection = sqlite3.connect(f"{path.resolve().as_uri()}?mode=ro", uri=True, check_same_thread=False)
     except sqlite3.Error as error:
         raise WorldFileError(f"{path} cannot be opened: {error}") from error
     connection.setlimit(sqlite3.SQLITE_LIMIT_LENGTH, MAX_VALUE_BYTES)
     connection.text_factory = bytes  # text is decoded where it is read, so bad UTF-8 is damage like any other
+    deny_file_sql(connection)
     return connection
+
+
+def deny_file_sql(connection: sqlite3.Connection) -> None:
+    """Refuse, when a statement is prepared, everything a trigger or a view of the file would do.
+
+    SQLite names the trigger or view behind each access it authorizes; our statements touch tables only,
+    so an access with a name comes from SQL the file brought (a trigger on the meta table that deletes
+    every chunk, say) and is denied: the statement fails instead of running it."""
+
+    def authorize(_action, _arg1, _arg2, _database, trigger_or_view):
+        return sqlite3.SQLITE_OK if trigger_or_view is None else sqlite3.SQLITE_DENY
+
+    connection.set_authorizer(authorize)
+
+
+#: the save id row's text, as a column of a query on the chunks: read in the same statement (and so the same
+#: read transaction) as the rows, it costs next to nothing where a statement of its own costs as much as a row
+_SAVE_TEXT = "(SELECT value FROM meta WHERE key = 'save_id')"
+
+
+def read_save_id(connection: sqlite3.Connection) -> str | None:
+    """The save id a world file's metadata holds (None in a file from before ids, or a damaged one)."""
+    return _save_id(connection.execute(f"SELECT {_SAVE_TEXT}").fetchone()[0])
+
+
+def _save_id(text) -> str | None:
+    try:
+        value = json.loads(text) if text is not None else None
+    except (ValueError, TypeError):
+        return None
+    return value if isinstance(value, str) else None
+
+
+def file_place(path) -> tuple[int, int]:
+    """(device, inode) of the file at `path`: which file it is, whatever its name."""
+    status = os.stat(path)
+    return status.st_dev, status.st_ino
 
 
 def read_index(connection: sqlite3.Connection, path, skip_damaged: bool) -> tuple[set, list]:
@@ -76,21 +127,29 @@ class StoredChunks:
         self.on_damaged: Callable | None = None
         self.keys: set = set()
         self._lock = threading.Lock()
-        self._connection, self.version = self._connect(self.path)
+        self._connect(self.path)
 
-    def _connect(self, path: Path) -> tuple[sqlite3.Connection, int]:
-        """Open `path`, read its index into `keys` (in place: the world holds this set) and its format."""
+    def _connect(self, path: Path) -> None:
+        """Read from `path` from now on: its index into `keys` (in place: the world holds this set), its format,
+        the save it holds and where it is on disk."""
         connection = connect_read_only(path)
         try:
             version = connection.execute("SELECT value FROM meta WHERE key = 'format'").fetchone()
             keys, bad = read_index(connection, self.label, self.skip_damaged)
+            save_id, place = read_save_id(connection), file_place(path)
         except BaseException:
             connection.close()
             raise
         self.keys.clear()
         self.keys.update(keys)
         self.damaged.extend(bad)
-        return connection, int(version[0]) if version else 1
+        with self._lock:
+            old = getattr(self, "_connection", None)
+            self._connection, self.version = connection, int(version[0]) if version else 1
+            #: the save the file held when it was opened or last saved here, and (device, inode) of the file
+            self.save_id, self.place = save_id, place
+        if old is not None:
+            old.close()
 
     # --------------------------------------------------------------- reading
     def read(self, key) -> tuple | None:
@@ -105,13 +164,27 @@ class StoredChunks:
 
     def row(self, key) -> tuple[bytes, bytes] | None:
         """The stored (blocks, light) blobs of the chunk at `key`, as they are in the file, or None."""
-        query = "SELECT blocks, light FROM chunks WHERE cx = ? AND cy = ? AND cz = ?"
+        query = (  # always one row: the save id, and the chunk's layers or nulls
+            f"SELECT saved.value, blocks, light FROM (SELECT {_SAVE_TEXT} AS value) AS saved"
+            " LEFT JOIN chunks ON cx = ? AND cy = ? AND cz = ?"
+        )
         with self._lock:
             try:
                 rows = self._connection.execute(query, key).fetchall()  # fetched whole: no statement stays open
             except sqlite3.DatabaseError as error:  # past the value limit, a malformed page
                 raise DamagedChunkError(self.label, key, f"it cannot be read: {error}") from error
-        return tuple(rows[0]) if rows else None
+        save_text, blocks, light = rows[0]
+        self._check_unchanged(key, save_text)
+        return None if blocks is None else (blocks, light)
+
+    def _check_unchanged(self, key, save_text) -> None:
+        """Raise when the file no longer holds the save it was opened at (`save_text`, read with the rows):
+        another program wrote over it in place, and its rows are another world's."""
+        if _save_id(save_text) != self.save_id:
+            error = WorldReplacedError(self.label)
+            if self.skip_damaged:  # found as damage is, so the world goes on and says so
+                raise DamagedChunkError(self.label, key, str(error)) from error
+            raise error
 
     def block_layers(self, keys: Iterable) -> Iterator[tuple[tuple, object]]:
         """(key, block layer: a 32³ uint8 array or one id) for each of `keys` the file holds, decoded and checked
@@ -158,10 +231,11 @@ class StoredChunks:
         wanted, found = set(keys), set()
         with self._lock:  # one pass over the table, streamed: the rows may be far more than fit in memory
             try:
-                for *key, blocks, light in self._connection.execute(
-                    f"SELECT cx, cy, cz, blocks, light FROM chunks WHERE {_SMALL}"
+                for save_text, *key, blocks, light in self._connection.execute(
+                    f"SELECT {_SAVE_TEXT}, cx, cy, cz, blocks, light FROM chunks WHERE {_SMALL}"
                 ):
                     key = tuple(key)
+                    self._check_unchanged(key, save_text)
                     if key in wanted:
                         found.add(key)
                         yield key, blocks, light
@@ -180,18 +254,17 @@ class StoredChunks:
         return None
 
     # ---------------------------------------------------------------- saving
-    def follow_save(self, path, written: Iterable, deleted: Iterable) -> None:
-        """The world was saved to `path` (and is in memory what it is there): read from that file from now on.
-        Saved into this very file, only the index changes: `written` keys are stored now, `deleted` are not."""
+    def follow_save(self, path, written: Iterable, deleted: Iterable, save_id: str | None) -> None:
+        """The world was saved to `path` (and is in memory what it is there), as the save `save_id`: read from
+        that file from now on. Saved into this very file (the same inode), only the index changes: `written`
+        keys are stored now, `deleted` are not; a file written whole in place of it is read anew."""
         path = Path(path)
-        if path.resolve() == self.path.resolve():
+        if file_place(path) == self.place:
             self.keys.update(written)
             self.keys.difference_update(deleted)
+            self.save_id = save_id
             return
-        connection, version = self._connect(path)
-        with self._lock:
-            self._connection.close()
-            self._connection, self.version = connection, version
+        self._connect(path)
         self.path, self.label = path, path
 
     def close(self) -> None:

@@ -1,12 +1,13 @@
 """The world file: one SQLite database (".voxw") of compressed chunks and metadata.
 
-Layout (format version 3):
+Layout (format version 4):
 
 - ``meta(key TEXT PRIMARY KEY, value TEXT)``: JSON values for ``format``
   (this format's version), ``app`` ("voxedit"), ``seed``, ``generator``,
-  ``camera``, ``render`` and ``palette`` (the world's palette, one record
+  ``camera``, ``render``, ``palette`` (the world's palette, one record
   per id, null for a free one: see `voxedit.blocks.Palette.to_records`),
-  checked on opening by `voxedit.storage.world_meta.validate_metadata`. A
+  ``world_id`` and ``save_id``, and ``checksums``, a CRC-32 of each other
+  row; checked on opening by `voxedit.storage.world_meta.read_metadata`. A
   file without a palette (saved before worlds had their own) opens with the
   built-in one.
 - ``chunks(cx, cy, cz, blocks BLOB, light BLOB, PRIMARY KEY (cx, cy, cz))``:
@@ -16,17 +17,23 @@ Layout (format version 3):
   place, the layer's name and those bytes. `voxedit.storage.chunk_codec`
   encodes and decodes them, and bounds what a hostile blob can cost.
 
-Format 2 is the same with at most a palette of no free ids: its chunk rows
-are format 3's, so a save into it stays incremental and marks it format 3
-(which an editor that reads only up to 2 then refuses by name, rather than
-reading ids it does not know as damage). Format 1 is format 2 without the
+Format 3 is the same without the metadata's checksums and ids, and format 2
+has at most a palette of no free ids: their chunk rows are format 4's, so a
+save into them stays incremental and marks them format 4 (which an editor
+that reads only up to 3 then refuses by name, rather than saving metadata
+whose checksums it does not keep). Format 1 is format 2 without the chunk
 checksums. It is still read, and a save into a format-1 file rewrites it
 whole.
 
-A file is a database a stranger may have written, so opening reads only
-plain tables (a view or a virtual table would run the file's own SQL, and a
-recursive view never ends), no value longer than 1 MiB, and text only as
-strict UTF-8; everything else is a WorldFileError.
+A file is a database a stranger may have written, so a world file holds
+exactly the two tables (and their key indexes) the format defines, column
+for column: a trigger, a view, a virtual table, another table or index, a
+check or a default is SQL of the file's own that SQLite would run for us (a
+trigger on meta that deletes every chunk at the next save, a recursive view
+that never ends), so it is refused at open, naming it, and found again in
+the save's own transaction; and every connection denies what a trigger or a
+view would do all the same. Opening reads no value longer than 1 MiB, and
+text only as strict UTF-8; everything else is a WorldFileError.
 
 Light is stored with the blocks, so a world opens exactly as it was saved
 without relighting. Opening is lazy: it reads the metadata and the index of
@@ -41,7 +48,13 @@ is read.
 Saving writes only the chunks changed since the last save (or every stored
 chunk, for a new file) in one transaction; the chunks of a lazily opened
 world that were never read in go across as their stored rows, checksums
-checked, and after the save the world reads from the file it was saved to. SQLite's rollback journal makes a
+checked, and after the save the world reads from the file it was saved to. A path that is a symbolic link is
+resolved once and its target written (a complete save renames the new file
+over the target), so the link names the world just saved. Before saving
+into its own file, a save checks that the file at the path is still the one
+the world was opened from or last saved to (inode, world id and save id):
+a file another program put there is never written into (WorldReplacedError)
+unless the caller asks to overwrite it whole. SQLite's rollback journal makes a
 transaction all-or-nothing, so a crash or a kill at any moment leaves the
 last completed save; `synchronous = EXTRA` makes a completed save survive a
 power cut too. A save to a new path builds the file beside it
@@ -63,17 +76,33 @@ import json
 import os
 import sqlite3
 import tempfile
+import uuid
 from collections.abc import Callable
 from pathlib import Path
 
 import zstandard
 
 from voxedit.storage.chunk_codec import CHECKSUMMED_FROM, encode_blocks, encode_layer, encode_values
-from voxedit.storage.document import WorldDocument
-from voxedit.storage.errors import WorldFileError
-from voxedit.storage.stored_chunks import StoredChunks, connect_read_only, read_index
-from voxedit.storage.world_lock import acquire, held_here
-from voxedit.storage.world_meta import APP, FORMAT_VERSION, stored_palette, terrain_generator, validate_metadata
+from voxedit.storage.document import FileIdentity, WorldDocument
+from voxedit.storage.errors import WorldFileError, WorldReplacedError
+from voxedit.storage.stored_chunks import (
+    StoredChunks,
+    connect_read_only,
+    deny_file_sql,
+    file_place,
+    read_index,
+    read_save_id,
+)
+from voxedit.storage.world_lock import acquire, follow_saved_file, held_here
+from voxedit.storage.world_meta import (
+    APP,
+    FORMAT_VERSION,
+    IDENTITY_KEYS,
+    meta_rows,
+    read_metadata,
+    stored_palette,
+    terrain_generator,
+)
 from voxedit.world import World
 from voxedit.world.chunk import SKY_LIGHT
 
@@ -82,14 +111,21 @@ Progress = Callable[[int, int], None]
 _SIDECARS = ("-journal", "-wal", "-shm")  # what SQLite keeps beside a database, found by name
 _LAYERS = ("blocks", "light")
 
-_SCHEMA = """
-CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
-CREATE TABLE IF NOT EXISTS chunks (
+_TABLES = {
+    "meta": "CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)",
+    "chunks": """CREATE TABLE chunks (
     cx INTEGER NOT NULL, cy INTEGER NOT NULL, cz INTEGER NOT NULL,
     blocks BLOB NOT NULL, light BLOB NOT NULL,
     PRIMARY KEY (cx, cy, cz)
-);
-"""
+)""",
+}
+#: everything a world file's schema holds: its two tables and the indexes of their primary keys
+_SCHEMA = {
+    (b"table", b"meta"),
+    (b"index", b"sqlite_autoindex_meta_1"),
+    (b"table", b"chunks"),
+    (b"index", b"sqlite_autoindex_chunks_1"),
+}
 
 
 def save_world(
@@ -99,6 +135,7 @@ def save_world(
     *,
     document: WorldDocument | None = None,
     as_copy: bool = False,
+    overwrite: bool = False,
 ) -> None:
     """Save `world` to `path`: only what changed, when `path` is the file of the world's `document`.
 
@@ -111,35 +148,58 @@ def save_world(
     length. Raises WorldLockedError when another editor holds it,
     WorldFileError for the rest (a read-only folder, a full disk, ...), and
     leaves the file as the last completed save.
+
+    A save into the document's own file first checks that the file at the
+    path is still the one the world was opened from or last saved to (its
+    inode, and the world and save ids in it): when another program replaced
+    it, the save raises WorldReplacedError and writes nothing, unless
+    `overwrite`, which writes the whole world in its place. A path that is a
+    symbolic link is saved through: the file it names is written, and the
+    link still names it. What changes while the save runs (the window pumps
+    events during it) stays unsaved for the next save.
     """
     path = Path(path)
     try:
         lock = None if held_here(path) else acquire(path)
     except OSError as error:
         raise WorldFileError(f"could not save {path}: {error}") from error
+    watched = document is not None and not as_copy
+    if watched:
+        document.begin_save()
     try:
-        _save(world, path, progress, document, as_copy)
+        _save(world, path, progress, document, as_copy, overwrite)
+    except BaseException:
+        if watched:
+            document.abandon_save()
+        raise
     finally:
         if lock is not None:
             lock.release()
 
 
-def _save(world: World, path: Path, progress: Progress | None, document: WorldDocument | None, as_copy: bool):
-    own_file = document is not None and document.path is not None and Path(document.path) == path
+def _save(world: World, path: Path, progress, document: WorldDocument | None, as_copy: bool, overwrite: bool):
+    real = Path(os.path.realpath(path))  # a link's target is written and renamed over, never the link
+    own_file = document is not None and document.path is not None and os.path.realpath(document.path) == str(real)
+    if own_file and not as_copy and not overwrite:
+        _check_same_file(real, document)
     incremental = (
         own_file
         and not as_copy
-        and path.exists()
-        and (_stored_format(path) or 0) >= CHECKSUMMED_FROM  # never a mix of chunk row formats in one file
+        and not overwrite
+        and real.exists()
+        and (_stored_format(real) or 0) >= CHECKSUMMED_FROM  # never a mix of chunk row formats in one file
     )
     keys = sorted(document.unsaved if incremental else _complete(world, document))
-    target = path if incremental else path.with_name(path.name + ".saving")
+    target = real if incremental else real.with_name(real.name + ".saving")
+    world_id = (document.world_id if document is not None else None) or uuid.uuid4().hex
+    ids = {"world_id": world_id, "save_id": uuid.uuid4().hex}
+    metadata = {} if document is None else document.metadata
     try:
         if not incremental:
             _remove_with_sidecars(target)
-        written, deleted = _write(world, target, keys, {} if document is None else document.metadata, progress)
+        written, deleted = _write(world, target, keys, {**metadata, **ids}, progress)
         if not incremental:
-            _replace(target, path)
+            _replace(target, real)
     except (sqlite3.Error, OSError) as error:
         if not incremental:
             _discard(target)
@@ -148,10 +208,57 @@ def _save(world: World, path: Path, progress: Progress | None, document: WorldDo
         if not incremental:
             _discard(target)
         raise
-    if not as_copy and isinstance(world.source, StoredChunks):
-        world.source.follow_save(path, written, deleted)  # the file now holds everything the world stores
-    if document is not None and not as_copy:
-        document.mark_saved(path)
+    if as_copy:
+        return
+    if not incremental:
+        follow_saved_file(real)  # the editor holding the file's lock holds the new file
+    if isinstance(world.source, StoredChunks):  # the file now holds everything the world stores
+        world.source.follow_save(path, written, deleted, ids["save_id"])
+    if document is not None:
+        document.mark_saved(path, FileIdentity(world_id, ids["save_id"], *file_place(real)))
+
+
+def _check_same_file(path: Path, document: WorldDocument) -> None:
+    """Raise WorldReplacedError when the file at `path` is not the one the document was opened from or last
+    saved to (no file there at all is fine: a complete save follows, from what the world holds). A document
+    made by hand with a path, that never saw its file, is taken at its word."""
+    current = file_identity(path)
+    if current is not None and document.file is not None and current != document.file:
+        raise WorldReplacedError(path)
+
+
+def file_identity(path) -> FileIdentity | None:
+    """Which file the world file at `path` is: its world and save ids (None where it has none, or cannot be
+    read as a world) and its inode; None when there is no file at `path`. WorldFileError for a file that
+    holds SQL or tables of its own, which is no world to read ids from."""
+    try:
+        place = file_place(path)
+    except FileNotFoundError:
+        return None
+    world_id = save_id = None
+    try:
+        connection = connect_read_only(Path(path))
+    except WorldFileError:
+        return FileIdentity(None, None, *place)
+    try:
+        _check_schema(connection, path)
+        row = connection.execute("SELECT value FROM meta WHERE key = 'world_id'").fetchone()
+        world_id, save_id = json.loads(row[0]) if row else None, read_save_id(connection)
+    except (sqlite3.Error, ValueError, TypeError):
+        pass
+    finally:
+        connection.close()
+    return FileIdentity(world_id if isinstance(world_id, str) else None, save_id, *place)
+
+
+def read_file_ids(path) -> tuple[str | None, str | None] | None:
+    """(world id, save id) of the world file at `path` (each None where it has none or it is no world);
+    None without a file."""
+    try:
+        identity = file_identity(path)
+    except WorldFileError:
+        return None, None
+    return None if identity is None else (identity.world_id, identity.save_id)
 
 
 def _complete(world: World, document: WorldDocument | None) -> set:
@@ -167,6 +274,7 @@ def _stored_format(path: Path) -> int | None:
     try:
         connection = connect_read_only(path)
         try:
+            _check_schema(connection, path)
             row = connection.execute("SELECT value FROM meta WHERE key = 'format'").fetchone()
         finally:
             connection.close()
@@ -225,12 +333,13 @@ def _write(world: World, target: Path, keys, metadata: dict, progress: Progress 
     there and the keys deleted from it."""
     connection = sqlite3.connect(target, isolation_level=None)
     source = world.source if isinstance(world.source, StoredChunks) else None
-    same_file = source is not None and target.exists() and source.path.resolve() == target.resolve()
+    same_file = source is not None and target.exists() and source.place == file_place(target)
     written, deleted, copies = set(), set(), []
     try:
+        deny_file_sql(connection)  # no trigger or view of the file runs, even if one got in after the open
         connection.execute("PRAGMA synchronous = EXTRA")  # FULL, and the journal's deletion is synced too
-        connection.executescript(_SCHEMA)
         connection.execute("BEGIN IMMEDIATE")
+        _prepare_schema(connection, target)
         compressor = zstandard.ZstdCompressor(level=3)
         for done, key in enumerate(keys):
             chunk = world.loaded_chunk(key)
@@ -248,9 +357,8 @@ def _write(world: World, target: Path, keys, metadata: dict, progress: Progress 
         meta = {"format": FORMAT_VERSION, "app": APP, **metadata, "palette": world.palette.to_records()}
         if world.generator is not None:
             meta.update(seed=world.generator.seed, generator=world.generator.settings)
-        connection.executemany(
-            "INSERT OR REPLACE INTO meta (key, value) VALUES (?, ?)", [(k, json.dumps(v)) for k, v in meta.items()]
-        )
+        connection.execute("DELETE FROM meta")  # every row anew, under one set of checksums
+        connection.executemany("INSERT INTO meta (key, value) VALUES (?, ?)", meta_rows(meta))
         connection.execute("COMMIT")
     except BaseException:
         if connection.in_transaction:
@@ -259,6 +367,20 @@ def _write(world: World, target: Path, keys, metadata: dict, progress: Progress 
     finally:
         connection.close()
     return written, deleted
+
+
+def _prepare_schema(connection, path) -> None:
+    """Within the save's transaction: make the tables of a new file, or check an existing file's schema is
+    still exactly ours (it may have changed since it was opened)."""
+    if connection.execute("SELECT count(*) FROM sqlite_master").fetchone()[0] == 0:
+        for sql in _TABLES.values():
+            connection.execute(sql)
+        return
+    connection.text_factory = bytes
+    try:
+        _check_schema(connection, path)
+    finally:
+        connection.text_factory = str
 
 
 _INSERT = "INSERT OR REPLACE INTO chunks (cx, cy, cz, blocks, light) VALUES (?, ?, ?, ?, ?)"
@@ -332,8 +454,8 @@ def open_document(
     _finish_interrupted_save(path)
     connection = connect_read_only(path)
     try:
-        _check_tables(connection, path)
-        meta = _read_meta(connection, path)
+        _check_schema(connection, label or path)
+        meta = read_metadata(connection.execute("SELECT key, value FROM meta").fetchall(), label or path)
     except (sqlite3.DatabaseError, UnicodeDecodeError) as error:  # SQLite's messages may quote damaged names
         raise WorldFileError(f"{label or path} is not a readable voxedit world: {error}") from error
     finally:
@@ -349,8 +471,11 @@ def open_document(
     world.damaged_chunks = source.damaged
     if progress is not None:
         progress(1, 1)
-    metadata = {k: v for k, v in meta.items() if k not in ("format", "app", "palette")}
-    return world, WorldDocument(path=str(path), metadata=metadata, edited=set(source.keys))
+    metadata = {k: v for k, v in meta.items() if k not in ("format", "app", "palette", *IDENTITY_KEYS)}
+    world_id = meta.get("world_id")
+    document = WorldDocument(path=str(path), metadata=metadata, edited=set(source.keys), world_id=world_id)
+    document.file = FileIdentity(world_id, source.save_id, *source.place)
+    return world, document
 
 
 def open_copy(path, progress: Progress | None = None, skip_damaged: bool = False) -> tuple[World, WorldDocument]:
@@ -379,6 +504,7 @@ def open_copy(path, progress: Progress | None = None, skip_damaged: bool = False
         _remove_with_sidecars(snapshot)
         folder.rmdir()
     document.path, document.copy_of = None, str(path)
+    document.file = document.world_id = None  # a copy is a world of its own from its first save on
     return world, document
 
 
@@ -393,7 +519,7 @@ def stored_keys(path) -> set:
     _finish_interrupted_save(path)
     connection = connect_read_only(path)
     try:
-        _check_tables(connection, path)
+        _check_schema(connection, path)
         return read_index(connection, path, skip_damaged=True)[0]
     except sqlite3.DatabaseError as error:
         raise WorldFileError(f"{path} is not a readable voxedit world: {error}") from error
@@ -416,25 +542,29 @@ def _finish_interrupted_save(path: Path) -> None:
         raise WorldFileError(f"{path} has an interrupted save that cannot be rolled back: {error}") from error
 
 
-def _check_tables(connection, path) -> None:
-    """meta and chunks must be plain tables: a view or a virtual table runs whatever SQL the file brings
-    (a recursive view never ends), where a table only hands back what is stored."""
-    schema = dict(connection.execute("SELECT name, sql FROM sqlite_master WHERE name IN ('meta', 'chunks')"))
-    tables = [schema.get(name) for name in (b"meta", b"chunks")]
-    if not all(isinstance(sql, bytes) and sql.startswith(b"CREATE TABLE") for sql in tables):
+def _check_schema(connection, path) -> None:
+    """A world file holds exactly the tables and indexes the format defines, each exactly as it defines it.
+
+    Anything else is SQL of the file's own, which SQLite would run for us: a view or a virtual table when
+    read (a recursive view never ends), a trigger when a save writes (one that deletes every chunk), a
+    generated column, a default or a check each time a row is read or written. So the file is refused,
+    naming what it holds, before any of it runs (a save's connection denies it all the same)."""
+    entries = connection.execute("SELECT type, name, sql FROM sqlite_master").fetchall()
+    for kind, name, sql in entries:
+        if (kind, name) not in _SCHEMA:
+            what = _text(kind)
+            raise WorldFileError(f"{path} is not a voxedit world: it holds a {what} {_text(name)!r}")
+        if kind == b"table" and _words(sql) != _words(_TABLES[name.decode()].encode()):
+            raise WorldFileError(f"{path} is not a voxedit world: its {_text(name)} table has other columns")
+    missing = _SCHEMA - {(kind, name) for kind, name, _ in entries}
+    if any(kind == b"table" for kind, _ in missing):
         raise WorldFileError(f"{path} is not a voxedit world (no meta and chunks tables)")
-    # a generated column would be worked out by the file's own SQL each time a row is read
-    columns = {row[1]: row[6] for row in connection.execute("PRAGMA table_xinfo(chunks)")}
-    if {name: columns.get(name) for name in (b"cx", b"cy", b"cz", b"blocks", b"light")} != dict.fromkeys(
-        (b"cx", b"cy", b"cz", b"blocks", b"light"), 0
-    ):
-        raise WorldFileError(f"{path} is not a voxedit world (its chunks table has other columns)")
 
 
-def _read_meta(connection, path) -> dict:
-    rows = connection.execute("SELECT key, value FROM meta").fetchall()
-    try:
-        meta = {str(key, "utf-8"): json.loads(value) for key, value in rows}
-    except (ValueError, TypeError, RecursionError) as error:  # bad UTF-8 or JSON, 5000 digits, nesting, a NULL
-        raise WorldFileError(f"{path} has damaged metadata: {error}") from error
-    return validate_metadata(meta, path)
+def _words(sql) -> bytes | None:
+    """A table's SQL without its spacing and case, as SQLite keeps what was typed."""
+    return b"".join(sql.lower().split()) if isinstance(sql, bytes) else None
+
+
+def _text(value) -> str:
+    return value.decode("utf-8", "replace") if isinstance(value, bytes) else str(value)

@@ -1,5 +1,17 @@
 """What a world file keeps beside its chunks, checked before anything trusts it.
 
+The metadata is one row of JSON text per key in the file's ``meta`` table.
+From format 4 on, a ``checksums`` row holds a CRC-32 of each other row (its
+key and its text), so damage is found as it is in the chunks: 43 of 60
+one-digit changes to a palette entry, the camera or the seed used to open
+silently as another world. `meta_rows` writes the rows with their checksums
+and `read_metadata` checks them: a damaged view setting (camera, render,
+canvas) is left out with a MetadataWarning, as an unusable one is; a damaged
+row of anything else, or a checksum for a row that is gone, refuses the file
+with WorldFileError naming the row, since the world itself is in doubt (a
+palette read wrong recolours every voxel). A file of format 3 or older has
+no checksums and is read as before.
+
 The metadata is JSON, so a file can hold anything there, and a wrong type
 used to surface far from the file: a seed of "abc" opened, then failed on the
 first voxel. `validate_metadata` holds every entry the program reads to its
@@ -20,6 +32,11 @@ type and range when the file is opened:
   emission of their types and ranges (a file without one has the built-in
   palette).
 
+- ``world_id`` (fixed at a world's first save) and ``save_id`` (new at every
+  save), where there are, are short strings: together with the file's
+  identity they tell a save whether the file at the path is still the one
+  the world came from (see `voxedit.storage.world_file`).
+
 Booleans are not numbers here, though Python counts them as integers.
 
 A bad app, format, seed, generator or palette means the world itself is in doubt, so
@@ -30,15 +47,21 @@ MetadataWarning says what was wrong. Other keys are kept as they are.
 
 from __future__ import annotations
 
+import json
 import math
 import reprlib
 import warnings
+import zlib
 
 from voxedit.blocks import Palette
 from voxedit.storage.errors import WorldFileError
 
-FORMAT_VERSION = 3  # 3: a palette may have free ids (see world_file)
+FORMAT_VERSION = 4  # 3: a palette may have free ids (see world_file); 4: the metadata rows are checksummed
+META_CHECKSUMS_FROM = 4
 APP = "voxedit"
+CHECKSUMS = "checksums"  # the row of the other rows' CRC-32s
+VIEW_KEYS = ("camera", "render", "canvas")  # damage to these loses a view, not the world
+IDENTITY_KEYS = ("world_id", "save_id")
 MAX_CAMERA_COORDINATE = 2**30
 OVERLAYS = ("none", "quads", "light")
 
@@ -57,6 +80,10 @@ def _flag(v) -> bool:
 
 def _seed(v) -> bool:
     return _integer(v) and -(2**63) <= v < 2**63
+
+
+def _identity(v) -> bool:
+    return isinstance(v, str) and 0 < len(v) <= 64 and v.isalnum()
 
 
 def _pitch(v) -> bool:
@@ -102,6 +129,9 @@ def validate_metadata(meta: dict, path) -> dict:
     if "seed" in meta and not _seed(meta["seed"]):
         raise WorldFileError(f"{path} has a damaged seed {reprlib.repr(meta['seed'])}")
     _check_generator(meta.get("generator"), path)
+    for key in IDENTITY_KEYS:
+        if key in meta and not _identity(meta[key]):
+            raise WorldFileError(f"{path} has a damaged {key} {reprlib.repr(meta[key])}")
     if "palette" in meta:
         try:
             Palette.from_records(meta["palette"])
@@ -114,6 +144,71 @@ def validate_metadata(meta: dict, path) -> dict:
             warnings.warn(unusable, MetadataWarning, stacklevel=2)
             del cleaned[key]
     return cleaned
+
+
+def meta_rows(meta: dict) -> list[tuple[str, str]]:
+    """The rows of the meta table that keep `meta`: one JSON text per key, then the checksums row over them."""
+    rows = [(key, json.dumps(value)) for key, value in meta.items() if key != CHECKSUMS]
+    return [*rows, checksums_row(rows)]
+
+
+def checksums_row(rows: list[tuple[str, str]]) -> tuple[str, str]:
+    """The checksums row over meta rows of (key, JSON text)."""
+    sums = {key: _row_checksum(key.encode(), text.encode()) for key, text in rows}
+    return CHECKSUMS, json.dumps(sums, sort_keys=True)
+
+
+def read_metadata(rows: list[tuple[bytes, bytes]], path) -> dict:
+    """The metadata of a world file from its meta rows (key and value as stored bytes): checksums checked
+    (see the module's docstring), JSON decoded and `validate_metadata` applied."""
+    rows = dict(rows)
+    damaged = _damaged_rows(rows, path)
+    for key in damaged:
+        if key not in VIEW_KEYS:
+            raise WorldFileError(f"{path} has damaged metadata: its {key} row fails its checksum")
+        warnings.warn(f"{path}: the saved {key} is damaged; the default is used instead", MetadataWarning, 3)
+    try:
+        texts = {str(key, "utf-8"): value for key, value in rows.items()}
+        meta = {key: json.loads(value) for key, value in texts.items() if key not in damaged and key != CHECKSUMS}
+    except (ValueError, TypeError, RecursionError) as error:  # bad UTF-8 or JSON, 5000 digits, nesting, a NULL
+        raise WorldFileError(f"{path} has damaged metadata: {error}") from error
+    return validate_metadata(meta, path)
+
+
+def _damaged_rows(rows: dict, path) -> set[str]:
+    """The keys whose rows fail their checksums (a checksum whose row is gone included); none in a file
+    from before checksums, which has no checksums row and says so by its format."""
+    stored = rows.get(CHECKSUMS.encode())
+    if stored is None:
+        if _unchecked_format(rows.get(b"format")):
+            return set()
+        raise WorldFileError(f"{path} has damaged metadata: its checksums row is missing")
+    try:
+        sums = json.loads(stored)
+        if not isinstance(sums, dict) or not all(type(v) is int for v in sums.values()):
+            raise ValueError("not an object of integers")
+    except (ValueError, TypeError, RecursionError) as error:
+        raise WorldFileError(f"{path} has damaged metadata: its checksums row ({error})") from error
+    sums = {key.encode("utf-8", "surrogatepass"): value for key, value in sums.items()}
+    keys = set(sums) | set(rows) - {CHECKSUMS.encode()}
+    damaged = {key for key in keys if key not in rows or sums.get(key) != _row_checksum(key, rows[key])}
+    return {key.decode("utf-8", "replace") for key in damaged}
+
+
+def _unchecked_format(text) -> bool:
+    """Whether a format row's text names a format from before the metadata had checksums."""
+    try:
+        version = json.loads(text)
+    except (ValueError, TypeError, RecursionError):
+        return False
+    return type(version) is int and version < META_CHECKSUMS_FROM
+
+
+def _row_checksum(key: bytes, text) -> int:
+    """CRC-32 of a row's key and text; a value SQLite holds as another type (a number, a NULL) is damage."""
+    if not isinstance(text, bytes):
+        return -1
+    return zlib.crc32(text, zlib.crc32(key + b"\0"))
 
 
 def stored_palette(meta: dict) -> Palette:

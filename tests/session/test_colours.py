@@ -1,7 +1,6 @@
 """The session's colours: palette edits as undo steps, the dock's order, palette files, the eyedropper."""
 
 import colorsys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -9,12 +8,21 @@ import pytest
 from voxedit.blocks import block_id
 from voxedit.edit import Box, Selection
 from voxedit.session import EditorSession, MemoryStore, Preferences
+from voxedit.vox import write_vox
 from voxedit.world import World
 
 from .test_selecting import floor_session, ray_down
 
 STONE = block_id("stone")
-VOX = Path(__file__).parents[2] / ".." / "shared" / "data" / "vox"
+
+
+def colourful_vox(path, colours: int = 12):
+    """A .vox file of a 6³ model in `colours` colours of its own, written with the project's writer."""
+    voxels = (np.arange(6**3).reshape(6, 6, 6) % colours + 1).astype(np.uint8)
+    palette = np.zeros((256, 4), np.uint8)
+    palette[1 : colours + 1] = [(20 * i + 7, 250 - 17 * i, 90 + 3 * i, 255) for i in range(colours)]
+    write_vox(path, voxels, palette)
+    return path
 
 
 def test_add_edit_delete_are_one_undo_step_each_and_the_brush_follows():
@@ -103,11 +111,11 @@ def test_eyedropper_takes_the_block_under_the_cursor_and_hands_back_the_tool():
     assert s.brush.block == STONE
 
 
-def test_undoing_an_import_or_a_paste_takes_the_colours_it_added_too():
+def test_undoing_an_import_or_a_paste_takes_the_colours_it_added_too(tmp_path):
     s = EditorSession(World())
     start = len(s.palette)
-    result = s.import_vox(VOX / "chr_knight.vox", (0, 40, 0))
-    assert result.added and len(s.palette) == start + len(result.added)
+    result = s.import_vox(colourful_vox(tmp_path / "model.vox"), (0, 40, 0))
+    assert len(result.added) == 12 and len(s.palette) == start + len(result.added)
     s.history.undo()
     assert len(s.palette) == start and not s.world.get_region((0, 40, 0), (40, 80, 40)).any()
     s.history.redo()

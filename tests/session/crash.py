@@ -1,6 +1,8 @@
-"""An editor that crashes: a child process edits a world through a session, autosaves, writes down what it
-had (blocks and light of a box) and exits hard, as a crash would, leaving its recovery file behind."""
+"""Editors that crash: a child process edits a world through a session, autosaves, writes down what it
+had (blocks and light of a box) and exits hard, as a crash would, leaving its recovery file behind; or
+one that runs a list of steps (take or decline the recovery it is offered, edit, autosave, save, kill)."""
 
+import json
 import os
 import subprocess
 import sys
@@ -66,3 +68,40 @@ def assert_world_has(world, crashed: dict) -> None:
     sun, block = world.get_light_region(lo, hi)
     np.testing.assert_array_equal(sun, crashed["sun"])
     np.testing.assert_array_equal(block, crashed["block"])
+
+
+EDITOR_SCRIPT = r"""
+import json, os, sys
+from voxedit.edit import Brush
+from voxedit.session import EditorSession
+
+path, data_dir, steps = sys.argv[1], sys.argv[2], json.loads(sys.argv[3])
+s = EditorSession.open(path, data_dir=data_dir)
+pending = s.pending_recovery()
+print(json.dumps(str(pending) if pending else None), flush=True)
+for step, *args in steps:
+    if step == "recover":
+        s.recover()
+    elif step == "decline":
+        s.discard_recovery()
+    elif step == "add":
+        s.apply(Brush("cube", 0, "add", "stone"), tuple(args))
+    elif step == "autosave":
+        s.autosave()
+    elif step == "save":
+        s.save()
+    elif step == "kill":
+        os._exit(9)  # kill -9: no clean-up of any kind
+s.close()  # it ends keeping its recovery file, as a second Ctrl+C does
+"""
+
+
+def run_editor(path, data_dir, steps) -> str | None:
+    """Run an editor on the world file at `path` that does `steps` ((name, *args): "recover" or "decline" the
+    recovery offered, "add" a stone at x, y, z, "autosave", "save", "kill" itself as kill -9 would), then
+    ends keeping its recovery file; returns the path of the recovery it was offered, or None."""
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    args = [sys.executable, "-c", EDITOR_SCRIPT, str(path), str(data_dir), json.dumps(steps)]
+    done = subprocess.run(args, env=env, capture_output=True, text=True, timeout=120)
+    assert done.returncode == (9 if ["kill"] in steps else 0), done.stderr
+    return json.loads(done.stdout.splitlines()[0])

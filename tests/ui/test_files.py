@@ -1,5 +1,6 @@
 """Files in the window: title and asterisk, saving, asking before losing work, errors, recovery, .vox import."""
 
+import os
 import time
 from pathlib import Path
 
@@ -9,9 +10,10 @@ from PySide6 import QtGui, QtWidgets
 
 from voxedit.blocks import block_id
 from voxedit.camera import Camera
-from voxedit.storage import WorldFileError, open_world
+from voxedit.storage import WorldFileError, open_world, save_world
 from voxedit.world import World
 
+Buttons = QtWidgets.QMessageBox.StandardButton
 SHARED_VOX = Path(__file__).resolve().parents[3] / "shared" / "data" / "vox"
 STONE = block_id("stone")
 
@@ -94,16 +96,25 @@ def test_open_restores_the_saved_camera(monkeypatch, window, tmp_path):
     assert window.session.world.get_voxel(0, 10, 0) == STONE
 
 
-def test_autosave_then_recovery_after_a_crash(monkeypatch, window, tmp_path):
+def test_an_autosave_is_offered_when_the_next_editor_opens_its_world(monkeypatch, window, make_window, tmp_path):
     save_as(monkeypatch, window, tmp_path / "w.voxw")
     window.session.world.set_voxel(4, 11, 4, "glowstone")
     window.files.autosave()
     recovery = window.session.recovery_path()
     assert recovery.exists() and not open_world(tmp_path / "w.voxw").get_voxel(4, 11, 4)
-    monkeypatch.setattr(QtWidgets.QMessageBox, "question", lambda *a, **k: QtWidgets.QMessageBox.StandardButton.Yes)
-    window.files.offer_recovery()  # as the next start would, after a kill
-    assert window.session.world.get_voxel(4, 11, 4) == block_id("glowstone")
-    assert window.isWindowModified()
+    asked = []
+
+    def question(parent, title, *args, **kwargs):
+        asked.append(title)
+        return Buttons.Yes if title == "Recover" else Buttons.Discard
+
+    monkeypatch.setattr(QtWidgets.QMessageBox, "question", question)
+    window.session.close()  # as a kill would: the file's lock goes, the recovery file stays
+    later = make_window(World())
+    assert later.files.open(str(tmp_path / "w.voxw"))
+    assert asked == ["Recover"]  # the first window's own autosave was not offered to it
+    assert later.session.world.get_voxel(4, 11, 4) == block_id("glowstone")
+    assert later.isWindowModified()
 
 
 @pytest.mark.skipif(not SHARED_VOX.is_dir(), reason=f"{SHARED_VOX} (shared/data/vox) is absent")
@@ -123,3 +134,35 @@ def test_an_import_placed_from_its_preview_is_named_after_its_file(window):
 def test_window_shortcuts_for_files_exist(window):
     actions = {a.objectName(): a.shortcut().toString() for a in window.findChildren(QtGui.QAction) if a.objectName()}
     assert actions["save"] == "Ctrl+S" and actions["open"] == "Ctrl+O" and actions["save_as"] == "Ctrl+Shift+S"
+
+
+@pytest.mark.parametrize("answer", ["Overwrite", "Save As…", "Cancel"])
+def test_saving_over_a_file_another_program_replaced_asks_first(monkeypatch, window, tmp_path, answer):
+    """A sync client or a checkout put another world at the path: Save asks, and only Overwrite writes there."""
+    path, other = tmp_path / "w.voxw", World()
+    save_as(monkeypatch, window, path)
+    other.set_voxel(20, 20, 20, "stone")
+    save_world(other, tmp_path / "other.voxw")
+    os.replace(tmp_path / "other.voxw", path)
+    window.session.world.set_voxel(3, 11, 3, "glowstone")
+    asked = []
+
+    def click(box):
+        asked.append(box.text())
+        [button] = [b for b in box.buttons() if b.text() == answer]
+        button.click()
+
+    monkeypatch.setattr(QtWidgets.QMessageBox, "exec", click)
+    new = tmp_path / "new.voxw"
+    monkeypatch.setattr(QtWidgets.QFileDialog, "getSaveFileName", lambda *a, **k: (str(new), ""))
+    assert window.files.save() == (answer != "Cancel")
+    assert asked == [
+        f"The file {path} was replaced by another program since it was opened. "
+        "Overwrite it with this world, or Save As a new file?"
+    ]
+    at_path = open_world(path)
+    assert at_path.get_voxel(3, 11, 3) == (block_id("glowstone") if answer == "Overwrite" else 0)
+    assert at_path.get_voxel(20, 20, 20) == (0 if answer == "Overwrite" else STONE)
+    if answer == "Save As…":
+        assert open_world(new).get_voxel(3, 11, 3) == block_id("glowstone") and window.session.document.path == str(new)
+    assert window.isWindowModified() == (answer == "Cancel")

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 import os
+import uuid
 from dataclasses import asdict, fields, replace
 from pathlib import Path
 
@@ -35,6 +36,7 @@ from voxedit.session.box_tools import SELECTION_MODES, SELECTION_SHAPES
 from voxedit.session.canvas import DEFAULT_SIZE, Canvas
 from voxedit.session.colours import PaletteActions
 from voxedit.session.preferences import MESHERS, Preferences
+from voxedit.session.recovery import RECOVERY_KEY, is_offered, read_record, recovery_record, set_aside
 from voxedit.session.selecting import SelectionActions
 from voxedit.session.tools import TOOL_NAMES, BrushSettings, LightSettings, make_tools
 from voxedit.storage import (
@@ -100,6 +102,8 @@ class EditorSession(SelectionActions, PaletteActions):
         data_dir: str | Path | None = None,
     ):
         self.events = SessionEvents()
+        #: names this session in the recovery files it writes, so a later one can tell them from its own
+        self.session_id = uuid.uuid4().hex
         self.executor = executor or SyncExecutor()
         self.streaming = stream
         self.stream_jobs = stream_jobs
@@ -515,11 +519,13 @@ class EditorSession(SelectionActions, PaletteActions):
             self._drop_unkept(lock)
             raise
 
-    def save(self, path=None, progress=None) -> Path:
+    def save(self, path=None, progress=None, *, overwrite: bool = False) -> Path:
         """Save to `path`, or to the world's own file (only what changed); an untitled world needs a path.
 
-        A new path's lock is taken before the save (WorldLockedError when another editor holds that file),
-        and the old file's is released once the save is done."""
+        WorldReplacedError, and nothing written, when the file at the world's own path is no longer the one
+        it was opened from or last saved to (a sync client or a checkout replaced it); `overwrite` then
+        writes the whole world in its place. A new path's lock is taken before the save (WorldLockedError
+        when another editor holds that file), and the old file's is released once the save is done."""
         if path is None and self.document.path is None:
             raise ValueError("this world is untitled: saving it needs a path, as in session.save('world.voxw')")
         path = Path(path if path is not None else self.document.path)
@@ -527,7 +533,7 @@ class EditorSession(SelectionActions, PaletteActions):
         self._store_view()
         lock = self._lock_for(path)  # a new path: its lock, taken first; the old file's goes after the save
         try:
-            save_world(self.world, path, progress, document=self.document)
+            save_world(self.world, path, progress, document=self.document, overwrite=overwrite)
         except BaseException:
             self._drop_unkept(lock)
             raise
@@ -549,14 +555,38 @@ class EditorSession(SelectionActions, PaletteActions):
         return self.data_dir / f"untitled{SUFFIX}.recovery"
 
     def autosave(self) -> Path | None:
-        """Write a complete copy to the recovery file if there are unsaved changes; returns its path."""
+        """Write a complete copy to the recovery file if there are unsaved changes; returns its path.
+
+        The copy's metadata says whose work it is and which save of the world's file it is based on (see
+        `voxedit.session.recovery`), so that a later session offers it only while it is news."""
         if not self.modified:
             return None
         path = self.recovery_path()
         path.parent.mkdir(parents=True, exist_ok=True)
         self._store_view()
-        save_world(self.world, path, document=self.document, as_copy=True)
+        record = recovery_record(self.session_id, self.document)
+        copy = replace(self.document, metadata={**self.document.metadata, RECOVERY_KEY: record})
+        save_world(self.world, path, document=copy, as_copy=True)  # the copy takes what the save does to it
         return path
+
+    def pending_recovery(self) -> Path | None:
+        """The recovery file to offer for the world now open (`recover` takes it, `discard_recovery` declines
+        it), or None: one left by another session, based on the save the world's file holds now (the
+        rules are in `voxedit.session.recovery`). A read-only copy has none.
+
+        A recovery there that must not be offered (older than the file, this session's own, unreadable) is
+        set aside as NAME-stale-N, and a message says so: nothing is deleted that was not saved."""
+        path = self.recovery_path()
+        if self.document.copy_of is not None or not path.is_file():
+            return None
+        if is_offered(read_record(path), self.session_id, self.document.path):
+            return path
+        try:
+            kept = f"kept as {set_aside(path).name}"
+        except OSError as error:  # a read-only folder: it stays, and is looked at again next time
+            kept = f"left as it is ({error.strerror})"
+        self.events.message.emit(f"{path} holds no unsaved work on this world as it is now; {kept}")
+        return None
 
     def discard_recovery(self) -> None:
         self.recovery_path().unlink(missing_ok=True)
@@ -564,14 +594,16 @@ class EditorSession(SelectionActions, PaletteActions):
     def recover(self) -> None:
         """Replace the world with its autosave (after a crash): the work it holds is unsaved until the next save.
 
-        The autosave is a complete file, so every chunk it stores is unsaved, and so is every chunk the world's
-        own file stores: one that the autosave no longer has (cleared to air) must go from that file too."""
-        world, document = open_document(self.recovery_path(), skip_damaged=True)
+        The world stays the document's: its path and the file it was opened from, so the next save goes
+        into that file as into any other. The autosave is a complete file, so every chunk it stores is
+        unsaved, and so is every chunk the world's own file stores: one that the autosave no longer has
+        (cleared to air) must go from that file too."""
+        world, recovered = open_document(self.recovery_path(), skip_damaged=True)
         self._report_damage(world)
-        document.path = self.document.path
-        own = stored_keys(document.path) if document.path else set()
-        document.unsaved = set(document.edited) | own
-        document.edited |= own
+        own = stored_keys(self.document.path) if self.document.path else set()
+        metadata = {k: v for k, v in recovered.metadata.items() if k != RECOVERY_KEY}
+        chunks = recovered.edited | own
+        document = replace(self.document, metadata=metadata, unsaved=set(chunks), edited=chunks, copy_of=None)
         self.replace_world(world, document=document)
 
     def _report_damage(self, world: World) -> None:

@@ -39,18 +39,21 @@ def make_session(world: World, camera: Camera | None = None) -> EditorSession:
 
 
 def stop_on_interrupt(app: QtWidgets.QApplication, window: MainWindow) -> None:
-    """Let Ctrl+C in the terminal (SIGINT) end the editor within a moment, recovery file first.
+    """Let Ctrl+C in the terminal (SIGINT) end the editor as Ctrl+Q does: it asks about unsaved changes, and
+    a second Ctrl+C ends it at once, unsaved work written to the recovery file (see `MainWindow.interrupt`).
 
     Python runs signal handlers only between bytecodes, and Qt's event loop
-    waits in C++, so a timer wakes the interpreter a few times a second. On
-    each wake it also puts this handler back if another took its place:
-    rendercanvas's loop installs its own when it starts, which only closes
-    the canvases and leaves the window running.
+    waits in C++, so a timer wakes the interpreter a few times a second; it
+    runs in every event loop, the question's nested one too, so a second
+    Ctrl+C is heard while the first one's question is up. On each wake it
+    also puts this handler back if another took its place: rendercanvas's
+    loop installs its own when it starts, which only closes the canvases and
+    leaves the window running. Exiting the app ends any dialog's loop too.
     """
 
     def interrupted() -> None:
-        window.interrupt()
-        app.exit(128 + signal.SIGINT)  # as a shell reports a process Ctrl+C ended
+        if window.interrupt():
+            app.exit(128 + signal.SIGINT)  # as a shell reports a process Ctrl+C ended
 
     def on_sigint(*_) -> None:
         QtCore.QTimer.singleShot(0, interrupted)
@@ -96,9 +99,9 @@ def run_editor(path: str | None = None) -> int:
 
 
 def open_at_start(window: MainWindow, path: str | None) -> None:
-    """What a start does once the window shows: open `path` if given, then offer the recovery file that a
-    crash left of the world now open (the untitled world's, when no path was given). The untitled world's
-    recovery is never deleted by opening a path at start: it waits to be offered at a start without one."""
-    if path is not None:
-        window.files.open(path, keep_recovery=True)
-    window.files.offer_recovery()
+    """What a start does once the window shows: open `path` if given, which offers the unsaved work an
+    editor left on it; without one (or when it cannot be opened) offer the untitled world's. The untitled
+    world's recovery is never deleted by opening a path at start: it waits to be offered at a start without
+    one."""
+    if path is None or not window.files.open(path, keep_recovery=True):
+        window.files.offer_recovery()

@@ -5,7 +5,10 @@ The session does the work; this asks the questions and shows what went
 wrong. Nothing is lost: unsaved changes are asked about, and an error closes
 any progress dialog before its message appears, so the message can be read
 and dismissed, and the open world stays. A world file open in another editor
-is refused with who holds it, and a read-only copy is offered instead.
+is refused with who holds it, and a read-only copy is offered instead. A file
+replaced under the open world (a sync client, a checkout) is not saved over
+without asking. Unsaved work that an editor left in a recovery file is
+offered whenever its world is opened (the session says which is news).
 """
 
 from __future__ import annotations
@@ -16,7 +19,14 @@ from pathlib import Path
 from PySide6 import QtCore, QtWidgets
 
 from voxedit.session import EditorSession
-from voxedit.storage import SUFFIX, WorldFileError, WorldLockedError, export_vox, read_vox_clip
+from voxedit.storage import (
+    SUFFIX,
+    WorldFileError,
+    WorldLockedError,
+    WorldReplacedError,
+    export_vox,
+    read_vox_clip,
+)
 from voxedit.storage.gltf import export_glb
 from voxedit.storage.vox import VoxFormatError
 from voxedit.terrain import spawn_camera
@@ -58,6 +68,8 @@ class FileActions(QtCore.QObject):
         self.autosave_timer.setInterval(AUTOSAVE_MS)
         self.autosave_timer.timeout.connect(self.autosave)
         self.autosave_timer.start()
+        #: a save or an open is running; its progress dialog lets events through, so the window waits for it
+        self.busy = False
 
     # -------------------------------------------------------- new / open
     def maybe_save(self) -> bool:
@@ -98,7 +110,8 @@ class FileActions(QtCore.QObject):
             self.open(path)
 
     def open(self, path: str, keep_recovery: bool = False) -> bool:
-        """Open a world file; on error a dialog says why and the current world stays.
+        """Open a world file; on error a dialog says why and the current world stays. Unsaved work on it that
+        an editor left behind is offered.
 
         The autosave of the world it replaces is deleted (its changes were saved or discarded), unless
         `keep_recovery`: at start-up, the untitled world's autosave waits to be offered another time.
@@ -113,9 +126,10 @@ class FileActions(QtCore.QObject):
         )
         if not opened:
             return False
-        if previous_recovery is not None:
+        if previous_recovery is not None:  # before the offer: reopening a world, its autosave is no news
             previous_recovery.unlink(missing_ok=True)
         self.add_recent(path)
+        self.offer_recovery()
         return True
 
     # --------------------------------------------------------------- save
@@ -132,12 +146,33 @@ class FileActions(QtCore.QObject):
             path += SUFFIX
         return self._save_to(path)
 
-    def _save_to(self, path: str) -> bool:
-        if not self._with_progress(f"Saving {Path(path).name}…", "Save World", partial(self.session.save, path)):
+    def _save_to(self, path: str, overwrite: bool = False) -> bool:
+        save = partial(self.session.save, path, overwrite=overwrite)
+        replaced = partial(self._on_replaced, path)
+        if not self._with_progress(f"Saving {Path(path).name}…", "Save World", save, on_replaced=replaced):
             return False
         self.add_recent(path)
         self.window.statusBar().showMessage(f"Saved {path}", 5000)
         return True
+
+    def _on_replaced(self, path: str, _error: WorldReplacedError) -> bool:
+        """The file at the world's `path` is another one now (a sync client, a checkout): ask before writing
+        over it. Overwrite writes the whole world in its place, Save As writes it elsewhere and leaves that
+        file be; True when the world was saved."""
+        box = QtWidgets.QMessageBox(
+            QtWidgets.QMessageBox.Icon.Warning,
+            "File replaced",
+            f"The file {path} was replaced by another program since it was opened. "
+            "Overwrite it with this world, or Save As a new file?",
+            parent=self.window,
+        )
+        overwrite = box.addButton("Overwrite", QtWidgets.QMessageBox.ButtonRole.DestructiveRole)
+        save_as = box.addButton("Save As…", QtWidgets.QMessageBox.ButtonRole.AcceptRole)
+        box.addButton(Buttons.Cancel)
+        box.exec()
+        if box.clickedButton() == overwrite:
+            return self._save_to(path, overwrite=True)
+        return box.clickedButton() == save_as and self.save_as()
 
     def _open_copy(self, path: str, error: WorldLockedError) -> bool:
         """The file is open in another editor: say who has it, and offer a read-only copy (untitled, so a
@@ -156,22 +191,23 @@ class FileActions(QtCore.QObject):
             f"Opening a copy of {name}…", "Open World", partial(self.session.open_file, path, read_only=True)
         )
 
-    def _with_progress(self, text: str, title: str, work, on_locked=None) -> bool:
+    def _with_progress(self, text: str, title: str, work, on_locked=None, on_replaced=None) -> bool:
         """Run `work(progress)` under a progress dialog; on WorldFileError close the dialog first, then say why
-        (or, for a file another editor holds, hand the error to `on_locked` and return what it returns)."""
+        (or hand the error to `on_locked` for a file another editor holds, to `on_replaced` for a file
+        replaced under the world, and return what that returns)."""
         progress = Progress(self.window, text)
+        self.busy = True
         try:
             work(progress)
-        except WorldLockedError as error:
-            progress.close()
-            if on_locked is not None:
-                return on_locked(error)
-            self.show_error(title, str(error))
-            return False
         except WorldFileError as error:
             progress.close()
+            for kind, handle in ((WorldLockedError, on_locked), (WorldReplacedError, on_replaced)):
+                if handle is not None and isinstance(error, kind):
+                    return handle(error)
             self.show_error(title, str(error))
             return False
+        finally:
+            self.busy = False
         progress.close()
         return True
 
@@ -183,15 +219,18 @@ class FileActions(QtCore.QObject):
             self.window.statusBar().showMessage(f"Autosave failed: {error}", 10000)
 
     def offer_recovery(self) -> None:
-        """After a crash an autosave is left behind: offer to open it (or throw it away)."""
-        path = self.session.recovery_path()
-        if not path.exists():
+        """Offer the unsaved work that an editor left on the world now open (a crash, a kill, a second Ctrl+C):
+        recover it, or throw it away. The session says whether there is any that is news."""
+        path = self.session.pending_recovery()
+        if path is None:
             return
         answer = QtWidgets.QMessageBox.question(
-            self.window, "Recover", f"voxedit did not close properly. Recover the autosave from {path}?"
+            self.window,
+            "Recover",
+            f"An editor ended without saving its work on this world. Recover the unsaved work from {path}?",
         )
         if answer != Buttons.Yes:
-            path.unlink(missing_ok=True)
+            self.session.discard_recovery()
             return
         try:
             self.session.recover()

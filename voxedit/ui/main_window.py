@@ -3,11 +3,15 @@ the session."""
 
 from __future__ import annotations
 
+import signal
+import sys
+
 from PySide6 import QtCore, QtGui, QtWidgets
 
 from voxedit.edit import pick
 from voxedit.render_settings import RenderSettings
 from voxedit.session import EditorSession, Preferences
+from voxedit.storage import WorldFileError
 from voxedit.ui.clipboard_actions import ClipboardActions
 from voxedit.ui.dialogs import add_buttons, make_action, spin_row
 from voxedit.ui.errors import DamageStatus, ErrorReporter
@@ -30,6 +34,8 @@ VIEW_TOGGLES = (
     ("borders", "Chunk &Borders", "F6", "chunk_borders", True, False),
     ("occlusion", "&Occlusion Culling", "F8", "occlusion_culling", True, False),  # cave culling; F7 freezes it too
 )
+#: how soon a close that waits for a running save looks again (ms)
+CLOSE_RETRY_MS = 100
 TOOLS = (
     ("brush", "&Brush", "B"),
     ("fill", "&Fill", "G"),
@@ -70,7 +76,9 @@ class MainWindow(QtWidgets.QMainWindow):
         self.errors = ErrorReporter(self)
         self.stream_status = StreamStatus(session, self.statusBar())
         self.damage_status = DamageStatus(session, self.statusBar())
-        self._interrupted = False
+        self._interrupts = 0  # Ctrl+C in the terminal, counted: the first asks, the next quits
+        self._keeping_work = False  # a later Ctrl+C wrote the recovery file: close without asking, and keep it
+        self._close_waiting = False  # a close waits for a running save
         self._build_menus()
         commands = {**self.clipboard.actions, "select": self.tool_actions["select"]}
         self.docks["selection"].setWidget(SelectionPanel(session, commands))
@@ -332,20 +340,42 @@ class MainWindow(QtWidgets.QMainWindow):
         return tuple(values[:3]), tuple(values[3:])
 
     # ------------------------------------------------------------- closing
-    def interrupt(self) -> None:
-        """Ctrl+C in the terminal: write the recovery file if there is unsaved work, then close without asking."""
-        self._interrupted = True
+    def interrupt(self) -> bool:
+        """Ctrl+C in the terminal (SIGINT); True when the editor should end now.
+
+        The first closes the window as Ctrl+Q does, asking about unsaved changes (Cancel keeps it open).
+        Any later one, also while that question is up (the signal's timer runs in the dialog's event loop
+        too), quits keeping the work: see `_quit_keeping_work`."""
+        self._interrupts += 1
+        if self._interrupts == 1:
+            return self.close()
+        return self._quit_keeping_work()
+
+    def _quit_keeping_work(self) -> bool:
+        """Write unsaved work to the recovery file, say where on stderr, and close without asking; True when
+        the editor should end. A close already asking its question closes once the app's exit ends it.
+
+        When the recovery cannot be written, the window stays open (the work is only here) and says why."""
         try:
-            self.session.autosave()
-        finally:
-            self.close()
+            recovery = self.session.autosave()
+        except WorldFileError as error:
+            print(f"voxedit: unsaved work could not be written, so the editor stays open: {error}", file=sys.stderr)
+            return False
+        if recovery is not None:
+            print(f"voxedit: unsaved work written to {recovery}", file=sys.stderr)
+        self._keeping_work = True
+        return self.close()  # False while a save runs: the window then closes, and the editor ends, after it
 
     def closeEvent(self, event) -> None:  # noqa: N802 - Qt override
-        if not self._interrupted:
-            if not self.files.maybe_save():
-                event.ignore()
-                return
-            self.session.discard_recovery()
+        if self.files.busy:  # a save runs under its progress dialog: close once it is done, never mid-write
+            event.ignore()
+            if not self._close_waiting:
+                self._close_waiting = True
+                QtCore.QTimer.singleShot(CLOSE_RETRY_MS, self._close_after_work)
+            return
+        if not self._may_close():
+            event.ignore()
+            return
         self.save_preferences()
         self.stream_status.stop()
         self.session.close()
@@ -353,6 +383,25 @@ class MainWindow(QtWidgets.QMainWindow):
         self.errors.uninstall()
         self.viewport.shutdown()
         super().closeEvent(event)
+
+    def _close_after_work(self) -> None:
+        """The close that waited for a save; after a later Ctrl+C the editor then ends as it would have."""
+        self._close_waiting = False
+        if self.close() and self._keeping_work:
+            QtWidgets.QApplication.exit(128 + signal.SIGINT)
+
+    def _may_close(self) -> bool:
+        """Whether the window may close: once unsaved changes are saved or discarded (their recovery file goes
+        then), or at once after a later Ctrl+C, which keeps the recovery file (also one that came while the
+        question was up: the question then ends unanswered)."""
+        if self._keeping_work:
+            return True
+        answered = self.files.maybe_save()
+        if self._keeping_work:
+            return True
+        if answered:
+            self.session.discard_recovery()
+        return answered
 
     def event(self, event) -> bool:
         if event.type() == QtCore.QEvent.Type.WindowBlocked:  # a modal dialog took the keyboard

@@ -158,3 +158,14 @@ def test_screenshot_is_written_without_the_crosshair(qtbot, window, tmp_path):
     centre = np.array(shown.shape[:2]) // 2
     assert len(differs) > 10 and (np.abs(differs - centre) <= 10).all()  # the crosshair's pixels, and only they
     assert window.viewport.overlay.isVisible()
+
+
+def test_the_tools_menu_is_the_registry(floor_window, monkeypatch):
+    from voxedit.session import menu_tools
+
+    window = floor_window
+    menu = next(a.menu() for a in window.menuBar().actions() if a.text() == "&Tools")
+    entries = [(a.text(), a.shortcut().toString()) for a in menu.actions() if a.objectName() in window.tool_actions]
+    assert entries == [(tool.text, tool.shortcut) for tool in menu_tools()]
+    window.tool_actions["fill"].trigger()
+    assert window.session.tool_name == "fill" and window.statusBar().currentMessage().startswith("Fill:")

@@ -2,12 +2,27 @@
 
 How this layer works: `EditorSession` owns the world and everything about
 editing it, and emits events when any of it changes; preferences are read
-into it and written from it; tools are state machines driven by rays. It
+into it and written from it; tools are state machines driven by rays, each
+registered where its class is defined (`register_tool`), which is all the
+session and the window's Tools menu know of them. It
 imports neither Qt nor wgpu, so scripts and tests use it directly.
 """
 
 from voxedit.session.preferences import MemoryStore, Preferences
 from voxedit.session.session import EditorSession, SessionEvents
+from voxedit.session.tool_registry import ToolInfo, menu_tools, register_tool, tool_info, tool_names
 from voxedit.session.tools import BrushSettings, LightSettings
 
-__all__ = ["BrushSettings", "EditorSession", "LightSettings", "MemoryStore", "Preferences", "SessionEvents"]
+__all__ = [
+    "BrushSettings",
+    "EditorSession",
+    "LightSettings",
+    "MemoryStore",
+    "Preferences",
+    "SessionEvents",
+    "ToolInfo",
+    "menu_tools",
+    "register_tool",
+    "tool_info",
+    "tool_names",
+]

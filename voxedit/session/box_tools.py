@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from voxedit.edit import Box, Clip, Selection, select_connected
+from voxedit.session.tool_registry import register_tool
 from voxedit.session.tools import Tool, aim, cell_on_plane
 from voxedit.world import WORLD_HEIGHT
 
@@ -22,12 +23,17 @@ SELECTION_MODES = ("new", "add", "subtract")
 SELECTION_SHAPES = ("box", "wand")
 
 
+@register_tool(
+    "select",
+    "&Select",
+    "M",
+    "Select: drag on a face for the base, then drag again for the height; Ctrl+drag adds",
+    order=40,
+)
 class SelectTool(Tool):
     """MagicaVoxel's box tool: a drag on a face draws the base rectangle on that face's plane, then a second
     drag sets the height along the face's normal. The wand selects the connected body of a block instead.
     The result replaces, adds to (Ctrl, or the mode "add") or takes from ("subtract") the selection."""
-
-    name = "select"
 
     def __init__(self, session: EditorSession):
         self.session = session
@@ -126,11 +132,12 @@ class SelectTool(Tool):
         self.session.select(drawn if before is None else before.combined(drawn, self._mode))
 
 
+@register_tool(
+    "paste", None, None, "Paste: click to place the clip; R turns it, X and Z flip it, Esc cancels", order=60
+)
 class PasteTool(Tool):
     """A clip shown where a click would paste it, resting on the face under the cursor; R turns it, X and Z
     flip it, a click places it (in the session's paste mode), Esc puts it away."""
-
-    name = "paste"
 
     def __init__(self, session: EditorSession):
         self.session = session

@@ -38,7 +38,8 @@ from voxedit.session.colours import PaletteActions
 from voxedit.session.preferences import MESHERS, Preferences
 from voxedit.session.recovery import RECOVERY_KEY, is_offered, read_record, recovery_record, set_aside
 from voxedit.session.selecting import SelectionActions
-from voxedit.session.tools import TOOL_NAMES, BrushSettings, LightSettings, make_tools
+from voxedit.session.tool_registry import make_tools, tool_info
+from voxedit.session.tools import BrushSettings, LightSettings
 from voxedit.storage import (
     SUFFIX,
     StoredChunks,
@@ -417,8 +418,7 @@ class EditorSession(SelectionActions, PaletteActions):
         return self.tools[self.tool_name]
 
     def set_tool(self, name: str) -> None:
-        if name not in TOOL_NAMES:
-            raise ValueError(f"unknown tool {name!r}; use one of {TOOL_NAMES}")
+        tool_info(name)  # ValueError for a name no tool is registered under
         if name != self.tool_name:
             self.tool.leave()
             if name == "eyedropper":  # it hands back to this tool (the paste preview's clip is gone by now)

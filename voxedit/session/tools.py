@@ -18,12 +18,12 @@ import numpy as np
 from voxedit.blocks import block_id
 from voxedit.edit import Brush, Fill, Hit, pick
 from voxedit.edit.fill import FILL_LIMIT, FILL_REACH
+from voxedit.session.tool_registry import register_tool
 
 if TYPE_CHECKING:
     from voxedit.session.session import EditorSession
 
 PICK_DISTANCE = 400.0
-TOOL_NAMES = ("brush", "fill", "light", "select", "paste", "eyedropper")
 #: how the preview shows what a click would do: add, remove, and the rest (paint takes the block's colour)
 PREVIEW_TINTS = {"add": (0.35, 0.95, 0.45), "remove": (1.0, 0.3, 0.25), "other": (1.0, 1.0, 0.85)}
 
@@ -146,11 +146,16 @@ class StrokeTool(Tool):
     def describe(self) -> str: ...
 
 
+@register_tool(
+    "brush",
+    "&Brush",
+    "B",
+    "Brush: click or drag to add, remove or paint; Tab changes the mode, [ and ] the size",
+    order=10,
+)
 class BrushTool(StrokeTool):
     """Brush strokes. An add stroke keeps the surface it started on: its dabs land on the plane of the first
     face, as in MagicaVoxel's and Goxel's drag, instead of each on the last one (climbing to the camera)."""
-
-    name = "brush"
 
     def __init__(self, session: EditorSession):
         super().__init__(session)
@@ -200,10 +205,11 @@ class BrushTool(StrokeTool):
         return self.settings.brush().label
 
 
+@register_tool(
+    "light", "&Light", "T", "Light: click to place or remove a light source (the Lights dock says which)", order=30
+)
 class LightTool(StrokeTool):
     """Places or removes light-emitting blocks (torches, glowstone, lava), one per click."""
-
-    name = "light"
 
     def target(self, hit: Hit):
         return hit.outside if self.session.light.mode == "place" else hit.voxel
@@ -228,10 +234,9 @@ class LightTool(StrokeTool):
         return "Place light" if self.session.light.mode == "place" else "Remove light"
 
 
+@register_tool("fill", "&Fill", "G", "Fill: click a voxel to give its connected body the chosen block", order=20)
 class FillTool(StrokeTool):
     """The paint bucket: a click gives the chosen block to the face-connected body of the voxel under the cursor."""
-
-    name = "fill"
 
     def target(self, hit: Hit):
         return hit.voxel
@@ -255,11 +260,10 @@ class FillTool(StrokeTool):
         return "Fill"
 
 
+@register_tool("eyedropper", "&Eyedropper", "I", "Eyedropper: click a voxel to take its block", order=50)
 class EyedropperTool(Tool):
     """A click takes the block under the cursor as the current block (I), then hands back to the tool it
     was chosen from; Alt+click does the same with any tool."""
-
-    name = "eyedropper"
 
     def __init__(self, session: EditorSession):
         self.session = session
@@ -290,16 +294,3 @@ def cell_on_plane(ray, axis: int, layer: int, plane: float) -> tuple[int, int, i
     cell = [math.floor(v) for v in point]
     cell[axis] = layer
     return tuple(cell)
-
-
-def make_tools(session: EditorSession) -> dict[str, Tool]:
-    from voxedit.session.box_tools import PasteTool, SelectTool
-
-    return {
-        "brush": BrushTool(session),
-        "fill": FillTool(session),
-        "light": LightTool(session),
-        "select": SelectTool(session),
-        "paste": PasteTool(session),
-        "eyedropper": EyedropperTool(session),
-    }

@@ -10,7 +10,7 @@ from PySide6 import QtCore, QtGui, QtWidgets
 
 from voxedit.edit import pick
 from voxedit.render_settings import RenderSettings
-from voxedit.session import EditorSession, Preferences
+from voxedit.session import EditorSession, Preferences, menu_tools, tool_info
 from voxedit.storage import WorldFileError
 from voxedit.ui.clipboard_actions import ClipboardActions
 from voxedit.ui.dialogs import add_buttons, make_action, spin_row
@@ -36,13 +36,6 @@ VIEW_TOGGLES = (
 )
 #: how soon a close that waits for a running save looks again (ms)
 CLOSE_RETRY_MS = 100
-TOOLS = (
-    ("brush", "&Brush", "B"),
-    ("fill", "&Fill", "G"),
-    ("light", "&Light", "T"),
-    ("select", "&Select", "M"),
-    ("eyedropper", "&Eyedropper", "I"),
-)
 
 
 class MainWindow(QtWidgets.QMainWindow):
@@ -145,9 +138,13 @@ class MainWindow(QtWidgets.QMainWindow):
         toolbar = self.addToolBar("Tools")
         toolbar.setObjectName("tools toolbar")
         group = QtGui.QActionGroup(self)
-        for name, text, shortcut in TOOLS:
-            action = self._toggle(menu, name, text, shortcut, lambda on, n=name: on and self.session.set_tool(n))
+        for tool in menu_tools():  # every tool registered where its class is defined (voxedit.session)
+            name = tool.name
+            action = self._toggle(
+                menu, name, tool.text, tool.shortcut, lambda on, n=name: on and self.session.set_tool(n)
+            )
             action.setChecked(name == self.session.tool_name)
+            action.setStatusTip(tool.hint)
             group.addAction(action)
             toolbar.addAction(action)
             self.tool_actions[name] = action
@@ -202,6 +199,7 @@ class MainWindow(QtWidgets.QMainWindow):
     def _on_tool_changed(self, name: str) -> None:
         if name in self.tool_actions:  # the paste preview has no button: it comes from Paste and Import
             self.tool_actions[name].setChecked(True)
+        self.statusBar().showMessage(tool_info(name).hint, 8000)
 
     def _on_orbit_toggled(self, on: bool) -> None:
         self.session.set_camera_mode("orbit" if on else "fly")

@@ -155,7 +155,7 @@ def test_a_colour_edit_shows_in_the_next_frame_without_a_remesh():
     world = World()
     offscreen = showing(world)
     session = offscreen.session
-    brick = session.add_colour((200, 40, 40), "terracotta")
+    brick = session.colours.add((200, 40, 40), "terracotta")
     world.set_region((0, 10, 0), np.full((16, 1, 16), brick, np.uint8))
     camera = Camera(x=8, y=30, z=8, yaw=0, pitch=-89)
     row, col = pixel_of(camera, SIZE, (8.0, 11.0, 8.0))
@@ -164,7 +164,7 @@ def test_a_colour_edit_shows_in_the_next_frame_without_a_remesh():
     assert r > g + 60 and r > b + 60
     uploads = []
     offscreen.renderer.upload = lambda *args, **kwargs: uploads.append(args)
-    session.edit_colour(brick, color=(40, 40, 200))
+    session.colours.edit(brick, color=(40, 40, 200))
     blue, _ = offscreen.render(camera, SIZE)
     r, g, b = blue[row, col, :3].astype(int)
     assert b > r + 60 and b > g + 60

@@ -30,17 +30,17 @@ def test_add_edit_delete_are_one_undo_step_each_and_the_brush_follows():
     s.set_brush(radius=0)
     heard = []
     s.events.palette_changed.connect(heard.append)
-    red = s.add_colour((200, 20, 20), "red")
+    red = s.colours.add((200, 20, 20), "red")
     assert s.brush.block == red and s.history.steps[-1].text == "Add colour red" and heard[-1].added == {red}
     s.apply(s.brush.brush(), (3, 11, 3))
-    s.edit_colour(red, color=(220, 0, 0), emission=7)
+    s.colours.edit(red, color=(220, 0, 0), emission=7)
     assert s.history.steps[-1].text == "Edit colour red" and s.world.blocklight(3, 12, 3) == 6
     s.history.undo()
     assert s.palette[red].color == (200, 20, 20) and s.world.blocklight(3, 12, 3) == 0
     with pytest.raises(ValueError, match="say which colour"):
-        s.delete_colour(red)
-    assert s.colour_in_use(red)
-    s.delete_colour(red, "brick")
+        s.colours.delete(red)
+    assert s.colours.in_use(red)
+    s.colours.delete(red, "brick")
     assert s.history.steps[-1].text == "Delete colour red" and s.brush.block == block_id("brick")
     assert red not in s.palette and s.world.get_voxel(3, 11, 3) == block_id("brick")
     s.history.undo()  # the colour comes back, and the brush that painted with it takes it up again
@@ -57,7 +57,7 @@ def test_add_edit_delete_are_one_undo_step_each_and_the_brush_follows():
 def test_undoing_an_added_colour_gives_back_the_block_the_brush_had():
     s = floor_session()
     s.set_block("grass")
-    pink = s.add_colour((255, 0, 255))
+    pink = s.colours.add((255, 0, 255))
     assert s.brush.block == pink
     s.history.undo()
     assert pink not in s.palette and s.brush.block == block_id("grass")
@@ -67,10 +67,10 @@ def test_undoing_an_added_colour_gives_back_the_block_the_brush_had():
 
 def test_the_dock_order_by_hue_puts_greys_last_and_keys_follow_it():
     s = EditorSession(World())
-    blue, red, grey = s.add_colour((0, 0, 255)), s.add_colour((255, 0, 0)), s.add_colour((128, 128, 128))
-    assert s.swatch_ids()[-3:] == [blue, red, grey]
-    s.set_palette_sort("hue")
-    order = s.swatch_ids()
+    blue, red, grey = s.colours.add((0, 0, 255)), s.colours.add((255, 0, 0)), s.colours.add((128, 128, 128))
+    assert s.colours.swatch_ids()[-3:] == [blue, red, grey]
+    s.colours.sort = "hue"
+    order = s.colours.swatch_ids()
     assert order.index(red) < order.index(blue) < order.index(grey)
     hsv = [colorsys.rgb_to_hsv(*(c / 255 for c in s.palette[i].color)) for i in order]
     greys = [i for i, (_, saturation, _) in zip(order, hsv) if saturation < 0.12]
@@ -83,15 +83,15 @@ def test_the_dock_order_by_hue_puts_greys_last_and_keys_follow_it():
     s.preferences().save(store)
     assert Preferences.load(store).palette_sort == "hue"
     with pytest.raises(ValueError):
-        s.set_palette_sort("random")
+        s.colours.sort = "random"
 
 
 def test_importing_a_palette_adds_what_is_missing_as_one_step_and_says_so(tmp_path):
     lines = "".join(f"{i} {255 - i} 100 colour {i}\n" for i in range(250))
     (tmp_path / "big.gpl").write_text("GIMP Palette\n" + lines)
     s = EditorSession(World())
-    s.add_colour((0, 255, 100))  # the file's first colour is there already
-    message = s.import_palette(tmp_path / "big.gpl")
+    s.colours.add((0, 255, 100))  # the file's first colour is there already
+    message = s.colours.import_palette(tmp_path / "big.gpl")
     assert s.palette.free == 0 and s.history.steps[-1].text == "Import palette big.gpl"
     assert message == "big.gpl: 239 of 250 colours added, 1 already in the palette, 10 left out: the palette is full"
     assert s.palette["colour 1"].color == (1, 254, 100)  # the file's names come along
@@ -106,8 +106,8 @@ def test_eyedropper_takes_the_block_under_the_cursor_and_hands_back_the_tool():
     s.set_tool("eyedropper")
     s.tool.press(ray_down(5, 5))
     assert s.brush.block == block_id("lava") and s.tool_name == "fill"
-    assert s.pick_block(ray_down(9, 9)) == STONE and s.brush.block == STONE
-    assert s.pick_block((np.array([0.5, 60, 0.5]), np.array([0.0, 1.0, 0.0]))) is None  # sky: nothing changes
+    assert s.colours.pick(ray_down(9, 9)) == STONE and s.brush.block == STONE
+    assert s.colours.pick((np.array([0.5, 60, 0.5]), np.array([0.0, 1.0, 0.0]))) is None  # sky: nothing changes
     assert s.brush.block == STONE
 
 
@@ -129,8 +129,8 @@ def test_undoing_an_import_or_a_paste_takes_the_colours_it_added_too(tmp_path):
 
 def test_a_new_world_never_leaves_the_tools_on_an_entry_it_lacks():
     s = EditorSession(World())
-    red = s.add_colour((200, 0, 0))
-    s.add_colour((250, 240, 200), "lamp", emission=11)
+    red = s.colours.add((200, 0, 0))
+    s.colours.add((250, 240, 200), "lamp", emission=11)
     s.set_light(block=s.palette.id_of("lamp"))
     s.set_block(red)
     s.new_canvas()
@@ -141,8 +141,8 @@ def test_a_new_world_never_leaves_the_tools_on_an_entry_it_lacks():
 def test_the_light_tool_places_nothing_when_no_entry_gives_off_light():
     s = floor_session()
     for name in ("torch", "glowstone", "lava"):
-        s.edit_colour(name, emission=0)
-    assert s.light.block is None and s.emitters() == []
+        s.colours.edit(name, emission=0)
+    assert s.light.block is None and s.colours.emitters() == []
     heard = []
     s.events.message.connect(heard.append)
     s.set_tool("light")
@@ -183,7 +183,7 @@ def test_a_renderer_attached_twice_hears_each_palette_change_once_and_checks_its
     session.attach_renderer(renderer)
     session.attach_renderer(renderer)
     writes.clear()
-    red = session.add_colour((250, 0, 0))
+    red = session.colours.add((250, 0, 0))
     assert writes == [1] and renderer.palette[red].tolist() == pytest.approx([250 / 255, 0, 0, 1])
     with pytest.raises(ValueError, match="256, 4"):
         real(np.zeros((3, 4)))

@@ -104,7 +104,7 @@ def test_keys_choose_the_first_nine_swatches_as_shown(qtbot, window):
     qtbot.keyClick(window.viewport.canvas, QtCore.Qt.Key.Key_2)
     assert window.session.brush.block == DIRT
     qtbot.mouseClick(panel(window).sort, QtCore.Qt.MouseButton.LeftButton)
-    first = window.session.swatch_ids()[0]
+    first = window.session.colours.swatch_ids()[0]
     assert first != STONE
     qtbot.waitUntil(lambda: panel(window).list.item(0).data(palette_panel.ID_ROLE) == first)
     qtbot.keyClick(window.viewport.canvas, QtCore.Qt.Key.Key_1)
@@ -139,7 +139,7 @@ def test_the_colour_dialog_turns_see_through_and_back(qtbot, window):
 
 def test_a_glowing_colour_is_offered_by_the_lights_dock(qtbot, window, monkeypatch):
     green = add_green(qtbot, window, monkeypatch)
-    window.session.edit_colour(green, emission=10)
+    window.session.colours.edit(green, emission=10)
     emitter = window.docks["light"].widget().emitter
     assert emitter.findData(green) >= 0 and "(light 10)" in emitter.itemText(emitter.findData(green))
     emitter.setCurrentIndex(emitter.findData(green))
@@ -153,7 +153,7 @@ def test_an_unused_colour_goes_without_a_question_and_the_replacement_offered_is
     monkeypatch.setattr(palette_panel, "ask_replacement", lambda *args: pytest.fail("nothing to replace"))
     qtbot.mouseClick(panel(window).delete, QtCore.Qt.MouseButton.LeftButton)
     assert green not in window.session.palette and window.history.stack.count() == 2
-    leaf = window.session.add_colour((60, 121, 41))  # beside the built-in leaves (58, 120, 40)
+    leaf = window.session.colours.add((60, 121, 41))  # beside the built-in leaves (58, 120, 40)
     monkeypatch.setattr(QtWidgets.QDialog, "exec", lambda dialog: QtWidgets.QDialog.DialogCode.Accepted)
     assert ask_replacement(window, window.session, leaf) == block_id("leaves")
 

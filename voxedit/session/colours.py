@@ -1,11 +1,12 @@
-"""The session's colours: the world's palette edited as undo steps, its order on screen, and the eyedropper.
+"""The session's colours (`session.colours`): the world's palette edited as undo steps, its order on screen,
+and the eyedropper.
 
-A mixin of `EditorSession`: it uses the session's world, history, brush and
-events. Every change of the palette (from here, an undo, an import, a
-script's `world.palette.add`) goes out as `palette_changed`; after it, and
-after the world is replaced, the brush paints with an entry the palette has
-(stone when its own went) and the light tool places one that gives off
-light (None when no entry does).
+It works on the session's world, history, brush and events. Every change of
+the palette (from here, an undo, an import, a script's `world.palette.add`)
+goes out as the session's `palette_changed`; after it, and after the world
+is replaced, the brush paints with an entry the palette has (stone when its
+own went) and the light tool places one that gives off light (None when no
+entry does).
 """
 
 from __future__ import annotations
@@ -21,60 +22,75 @@ from voxedit.storage import read_palette, write_palette
 PALETTE_SORTS = ("id", "hue")
 
 
-class PaletteActions:
-    palette_sort: str
+class ColourActions:
+    """The palette's commands of one session, and the order its dock shows the palette in (`sort`)."""
 
-    # ------------------------------------------------------------- reading
+    def __init__(self, session, sort: str = "id"):
+        self.session = session
+        self._sort = sort
+        self._followed = None  # the palette whose changes this hears
+
     @property
     def palette(self):
         """The world's palette (what its voxels mean)."""
-        return self.world.palette
+        return self.session.world.palette
+
+    # ------------------------------------------------------------- reading
+    @property
+    def sort(self) -> str:
+        """The dock's order: "id" (the order entries were added in) or "hue" (greys last); setting it redraws."""
+        return self._sort
+
+    @sort.setter
+    def sort(self, sort: str) -> None:
+        if sort not in PALETTE_SORTS:
+            raise ValueError(f"unknown palette order {sort!r}; use one of {PALETTE_SORTS}")
+        self._sort = sort
+        self.session.events.palette_changed.emit(None)
 
     def swatch_ids(self) -> list[int]:
         """Every entry but air, in the order the palette dock shows them (keys 1-9 take the first nine)."""
         blocks = self.palette.blocks()[1:]
-        if self.palette_sort == "hue":
+        if self._sort == "hue":
             blocks = sorted(blocks, key=_hue_order)
         return [b.id for b in blocks]
 
-    def set_palette_sort(self, sort: str) -> None:
-        """Show the palette by "id" (the order entries were added in) or by "hue" (greys last)."""
-        if sort not in PALETTE_SORTS:
-            raise ValueError(f"unknown palette order {sort!r}; use one of {PALETTE_SORTS}")
-        self.palette_sort = sort
-        self.events.palette_changed.emit(None)
+    def emitters(self) -> list[Block]:
+        """The entries that give off light, for the light tool."""
+        return [b for b in self.palette if b.emission]
+
+    def in_use(self, key: int | str) -> bool:
+        """Whether any voxel of the world holds this entry (chunks still in the file included)."""
+        return bool(self.session.world.chunks_using({self.palette.resolve(key)}))
 
     # ------------------------------------------------------------ changing
-    def add_colour(self, color, name: str | None = None, emission: int = 0, *, opaque: bool | None = None) -> int:
+    def add(self, color, name: str | None = None, emission: int = 0, *, opaque: bool | None = None) -> int:
         """Add an entry to the palette as one undo step, and paint with it (undone, the brush goes back to
         the block it had); returns its id."""
-        block_id, palette_edit = edit.add_colour(self.world, color, name, emission, opaque=opaque)
-        step = edit.EditGroup([palette_edit, _BrushBlock(self, self.brush.block, block_id)])
-        self.history.push(step, f"Add colour {self.palette[block_id].name}")
-        self.set_block(block_id)
+        session = self.session
+        block_id, palette_edit = edit.add_colour(session.world, color, name, emission, opaque=opaque)
+        step = edit.EditGroup([palette_edit, _BrushBlock(session, session.brush.block, block_id)])
+        session.history.push(step, f"Add colour {self.palette[block_id].name}")
+        session.set_block(block_id)
         return block_id
 
-    def edit_colour(self, key: int | str, **changes) -> Block:
+    def edit(self, key: int | str, **changes) -> Block:
         """Change an entry's colour, name, emission or opacity (see `Palette.update`) as one undo step."""
-        palette_edit = edit.update_colour(self.world, key, **changes)
+        palette_edit = edit.update_colour(self.session.world, key, **changes)
         block = next(iter(palette_edit.after.values()))
-        self.history.push(palette_edit, f"Edit colour {block.name}")
+        self.session.history.push(palette_edit, f"Edit colour {block.name}")
         return block
 
-    def delete_colour(self, key: int | str, replacement: int | str | None = None) -> None:
+    def delete(self, key: int | str, replacement: int | str | None = None) -> None:
         """Take an entry out of the palette as one undo step; where voxels hold it, `replacement` takes their
-        place (ValueError without one: `colour_in_use` says whether it is needed)."""
-        block = self.palette[key]
+        place (ValueError without one: `in_use` says whether it is needed)."""
+        session, block = self.session, self.palette[key]
         step = edit.EditGroup()
-        if self.brush.block == block.id and replacement is not None:  # undone, the brush takes it up again
-            step.add(_BrushBlock(self, block.id, self.palette.resolve(replacement)))
-            self.set_block(replacement)
-        step.add(edit.remove_colour(self.world, key, replacement))
-        self.history.push(step, f"Delete colour {block.name}")
-
-    def colour_in_use(self, key: int | str) -> bool:
-        """Whether any voxel of the world holds this entry (chunks still in the file included)."""
-        return bool(self.world.chunks_using({self.palette.resolve(key)}))
+        if session.brush.block == block.id and replacement is not None:  # undone, the brush takes it up again
+            step.add(_BrushBlock(session, block.id, self.palette.resolve(replacement)))
+            session.set_block(replacement)
+        step.add(edit.remove_colour(session.world, key, replacement))
+        session.history.push(step, f"Delete colour {block.name}")
 
     def import_palette(self, path) -> str:
         """Add the colours of a .gpl or palette .png file that the palette lacks, as one undo step; returns a
@@ -92,56 +108,56 @@ class PaletteActions:
                 added.append(palette.add(rgba, None if name is None or name in palette else name))
                 present.add(rgba)
         finally:  # whatever went in is one undo step, even if a later colour is refused
-            self.history.push(edit.added_entries(self.world, added), f"Import palette {Path(path).name}")
+            step = edit.added_entries(self.session.world, added)
+            self.session.history.push(step, f"Import palette {Path(path).name}")
         return _import_sentence(Path(path).name, len(colours), len(added), merged)
 
     def export_palette(self, path) -> None:
         """Write the palette (air left out) as a GIMP .gpl or a MagicaVoxel 256 x 1 .png, by the suffix."""
         write_palette(self.palette, path)
 
-    def _push_adding(self, added, change, text: str) -> None:
+    def record_adding(self, added, change, text: str) -> None:
         """Record `change` and the palette entries it added (ids) as one undo step: undone, they go too."""
         group = edit.EditGroup()
-        group.add(edit.added_entries(self.world, added))
+        group.add(edit.added_entries(self.session.world, added))
         group.add(change)
-        self.history.push(group, text)
+        self.session.history.push(group, text)
 
     # ----------------------------------------------------------- eyedropper
-    def pick_block(self, ray) -> int | None:
+    def pick(self, ray) -> int | None:
         """The eyedropper: the block under `ray` becomes the current block; returns it (None: nothing there)."""
-        hit = aim(self, ray)
+        session = self.session
+        hit = aim(session, ray)
         if hit is None or hit.grid:
             return None
-        block_id = self.world.get_voxel(*hit.voxel)
-        self.set_block(block_id)
-        self.events.message.emit(f"Picked {self.palette[block_id].name}")
+        block_id = session.world.get_voxel(*hit.voxel)
+        session.set_block(block_id)
+        session.events.message.emit(f"Picked {self.palette[block_id].name}")
         return block_id
 
     # ------------------------------------------------------------ following
-    def _follow_palette(self, old_world) -> None:
-        """Hear the palette of the session's (new) world from now on, and no longer that of `old_world`."""
-        if old_world is not None:
-            old_world.palette.remove_listener(self._on_palette_changed)
-        self.palette.add_listener(self._on_palette_changed)
+    def follow(self) -> None:
+        """Hear the palette of the session's (new) world from now on, and no longer the one heard before."""
+        if self._followed is not None:
+            self._followed.remove_listener(self._on_palette_changed)
+        self._followed = self.palette
+        self._followed.add_listener(self._on_palette_changed)
         self._keep_tools_valid()
 
     def _on_palette_changed(self, change: PaletteChange) -> None:
         self._keep_tools_valid()
-        self.events.palette_changed.emit(change)
+        self.session.events.palette_changed.emit(change)
 
     def _keep_tools_valid(self) -> None:
         """Keep the brush and the light tool on entries the palette has (and, for the light, that glow)."""
-        if self.brush.block not in self.palette:
-            self.set_block("stone")
-        light = self.light.block
+        session = self.session
+        if session.brush.block not in self.palette:
+            session.set_block("stone")
+        light = session.light.block
         if light is None or light not in self.palette or not self.palette[light].emission:
             emitters = self.emitters()
             if (emitters[0].id if emitters else None) != light:
-                self.set_light(block=emitters[0].id if emitters else None)
-
-    def emitters(self) -> list[Block]:
-        """The entries that give off light, for the light tool."""
-        return [b for b in self.palette if b.emission]
+                session.set_light(block=emitters[0].id if emitters else None)
 
 
 def _hue_order(block: Block) -> tuple:

@@ -83,7 +83,7 @@ class SelectionActions:
         at = clip.origin if at is None else tuple(int(v) for v in at)
         before = {b.id for b in self.world.palette}
         result = edit.paste(self.world, clip, at, mode)  # adds the entries its colours need
-        self._push_adding([b.id for b in self.world.palette if b.id not in before], result, label)
+        self.colours.record_adding([b.id for b in self.world.palette if b.id not in before], result, label)
         self.select(Selection(Box(at, tuple(a + s for a, s in zip(at, clip.shape)))))
         return result
 

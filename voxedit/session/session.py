@@ -34,7 +34,7 @@ from voxedit.jobs import ColumnStreamer, Executor, MeshScheduler, StoredChunkStr
 from voxedit.render_settings import RenderSettings
 from voxedit.session.box_tools import SELECTION_MODES, SELECTION_SHAPES
 from voxedit.session.canvas import DEFAULT_SIZE, Canvas
-from voxedit.session.colours import PaletteActions
+from voxedit.session.colours import ColourActions
 from voxedit.session.preferences import MESHERS, Preferences
 from voxedit.session.recovery import RECOVERY_KEY, is_offered, read_record, recovery_record, set_aside
 from voxedit.session.selecting import SelectionActions
@@ -88,7 +88,7 @@ def default_data_dir() -> Path:
     return Path(os.environ.get("XDG_DATA_HOME") or Path.home() / ".local" / "share") / "voxedit" / "voxedit"
 
 
-class EditorSession(SelectionActions, PaletteActions):
+class EditorSession(SelectionActions):
     """One open world and everything about editing it."""
 
     def __init__(
@@ -126,7 +126,6 @@ class EditorSession(SelectionActions, PaletteActions):
         self.paste_mode = "merge"  # how the window pastes: the clip's air leaves the world alone, or "replace"
         self.camera_mode = "fly"
         self.horizontal_flight = Preferences.horizontal_flight
-        self.palette_sort = Preferences.palette_sort
         self.canvas: Canvas | None = None
         self.scheduler: MeshScheduler | None = None
         self.streamer: ColumnStreamer | None = None
@@ -138,6 +137,8 @@ class EditorSession(SelectionActions, PaletteActions):
         self._followed: World | None = None  # the world whose changes the session and its document hear
         self._lock: WorldLock | None = None  # the lock on the document's file, held while it is open here
         self.camera = Camera()
+        #: the palette's commands and the dock's order of it
+        self.colours = ColourActions(self, Preferences.palette_sort)
         world = World(generator=TerrainGenerator(seed=DEFAULT_SEED)) if world is None else world
         self.world = world
         self.history = History(world)
@@ -164,11 +165,10 @@ class EditorSession(SelectionActions, PaletteActions):
         self._replace_world(world, camera, document, self._lock_for(document.path))
 
     def _replace_world(self, world: World, camera: Camera | None, document: WorldDocument, lock) -> None:
-        old_world = self._followed
         self._stop_world_services()
         self._keep_lock(lock)
         self.world = world
-        self._follow_palette(old_world)
+        self.colours.follow()
         self.document = document
         self.document.follow(world)
         world.add_listener(self._on_world_changed)
@@ -491,12 +491,17 @@ class EditorSession(SelectionActions, PaletteActions):
         it added go again when it is undone); returns the ImportResult (its `edit`, the palette entries
         `added`, the colours `merged`, a `message` when any were)."""
         result = import_vox(self.world, path, at, colours)
-        self._push_adding(result.added, result.edit, f"Import {Path(path).name}")
+        self.colours.record_adding(result.added, result.edit, f"Import {Path(path).name}")
         if result.message:
             self.events.message.emit(result.message)
         return result
 
     # ------------------------------------------------------------ documents
+    @property
+    def palette(self):
+        """The world's palette (what its voxels mean); `colours` edits it."""
+        return self.world.palette
+
     @property
     def modified(self) -> bool:
         return self.document.modified
@@ -623,7 +628,7 @@ class EditorSession(SelectionActions, PaletteActions):
         """Take preferences in: the view, the brush, the history's budget and the render distance."""
         self.look_sensitivity, self.invert_y = prefs.mouse_sensitivity, prefs.invert_y
         self.horizontal_flight = prefs.horizontal_flight
-        self.set_palette_sort(prefs.palette_sort)
+        self.colours.sort = prefs.palette_sort
         self.set_camera(replace(self.camera, fov=prefs.fov))
         self.set_render(
             ao=prefs.ao, overlay=prefs.overlay, wireframe=prefs.wireframe, chunk_borders=prefs.chunk_borders
@@ -651,7 +656,7 @@ class EditorSession(SelectionActions, PaletteActions):
             "history_budget_mib": self.history.budget // 2**20,
             "horizontal_flight": self.horizontal_flight,
             "memory_budget_mib": self.memory_budget // 2**20,
-            "palette_sort": self.palette_sort,
+            "palette_sort": self.colours.sort,
             "mesher": self.mesher,
             **{k: v for k, v in asdict(self.render).items() if k in known},
         }

@@ -270,7 +270,7 @@ class EyedropperTool(Tool):
         self.returning = "brush"
 
     def press(self, ray, modifiers=()) -> None:
-        if self.session.pick_block(ray) is not None:
+        if self.session.colours.pick(ray) is not None:
             self.session.set_tool(self.returning)
 
     def hover(self, ray) -> None:

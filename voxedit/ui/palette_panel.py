@@ -111,7 +111,7 @@ class PalettePanel(QtWidgets.QWidget):
         palette = self.session.palette
         was = self.list.blockSignals(True)
         self.list.clear()
-        for i, block_id in enumerate(self.session.swatch_ids()):
+        for i, block_id in enumerate(self.session.colours.swatch_ids()):
             block = palette[block_id]
             key = str(i + 1) if i < 9 else ""
             item = QtWidgets.QListWidgetItem(swatch(block.rgba, SWATCH, key), block.name)
@@ -119,7 +119,7 @@ class PalettePanel(QtWidgets.QWidget):
             item.setToolTip(describe(block) + (f"  (key {key})" if key else ""))
             self.list.addItem(item)
         self.list.blockSignals(was)
-        self.sort.setChecked(self.session.palette_sort == "hue")
+        self.sort.setChecked(self.session.colours.sort == "hue")
         self._on_brush_changed(self.session.brush)
         self._name_shortcuts()
 
@@ -149,7 +149,7 @@ class PalettePanel(QtWidgets.QWidget):
             self.session.set_block(int(item.data(ID_ROLE)))
 
     def _on_sort_toggled(self) -> None:
-        self.session.set_palette_sort("hue" if self.sort.isChecked() else "id")
+        self.session.colours.sort = "hue" if self.sort.isChecked() else "id"
 
     # ----------------------------------------------------------- shortcuts
     def number_shortcuts(self, parent: QtWidgets.QWidget) -> list[QtGui.QAction]:
@@ -164,12 +164,12 @@ class PalettePanel(QtWidgets.QWidget):
         return self._shortcuts
 
     def _choose_swatch(self, n: int) -> None:
-        ids = self.session.swatch_ids()
+        ids = self.session.colours.swatch_ids()
         if n < len(ids):
             self.session.set_block(ids[n])
 
     def _name_shortcuts(self) -> None:
-        ids = self.session.swatch_ids()
+        ids = self.session.colours.swatch_ids()
         for i, action in enumerate(self._shortcuts):
             name = self.session.palette[ids[i]].name if i < len(ids) else "(none)"
             action.setText(f"Block {i + 1}: {name}")
@@ -181,7 +181,7 @@ class PalettePanel(QtWidgets.QWidget):
         options = QtWidgets.QColorDialog.ColorDialogOption.ShowAlphaChannel
         color = QtWidgets.QColorDialog.getColor(QtGui.QColor(*current), self, "Add a Colour", options)
         if color.isValid():
-            self._attempt(lambda: self.session.add_colour(color.getRgb()))
+            self._attempt(lambda: self.session.colours.add(color.getRgb()))
 
     def edit_colour(self) -> None:
         """Edit the chosen entry's colour, name, light and see-through flag, as one undo step."""
@@ -191,7 +191,7 @@ class PalettePanel(QtWidgets.QWidget):
         palette = self.session.palette
         dialog = ColourDialog(palette[block_id], palette.is_builtin(block_id), self)
         if dialog.exec() == QtWidgets.QDialog.DialogCode.Accepted:
-            self._attempt(lambda: self.session.edit_colour(block_id, **dialog.changes()))
+            self._attempt(lambda: self.session.colours.edit(block_id, **dialog.changes()))
 
     def delete_colour(self) -> None:
         """Delete the chosen entry; if voxels hold it, ask which entry takes their place."""
@@ -199,13 +199,13 @@ class PalettePanel(QtWidgets.QWidget):
         if block_id is None:
             return
         with busy_cursor():
-            used = self.session.colour_in_use(block_id)
+            used = self.session.colours.in_use(block_id)
         replacement = None
         if used:
             replacement = ask_replacement(self, self.session, block_id)
             if replacement is None:
                 return
-        self._attempt(lambda: self.session.delete_colour(block_id, replacement))
+        self._attempt(lambda: self.session.colours.delete(block_id, replacement))
 
     def _attempt(self, change) -> None:
         """Make a palette change (it may search a big world's stored chunks: a busy cursor meanwhile)."""
@@ -223,7 +223,7 @@ class PalettePanel(QtWidgets.QWidget):
 
     def import_palette(self, path: str) -> None:
         try:
-            message = self.session.import_palette(path)
+            message = self.session.colours.import_palette(path)
         except PaletteFileError as error:
             QtWidgets.QMessageBox.warning(self, "Import Palette", str(error))
             return
@@ -236,7 +236,7 @@ class PalettePanel(QtWidgets.QWidget):
         if not path.lower().endswith((".gpl", ".png")):
             path += ".png" if "png" in chosen else ".gpl"
         try:
-            self.session.export_palette(path)
+            self.session.colours.export_palette(path)
         except (OSError, PaletteFileError) as error:
             QtWidgets.QMessageBox.warning(self, "Export Palette", str(error))
             return
@@ -295,7 +295,7 @@ class ColourDialog(QtWidgets.QDialog):
         self.colour.setText(hex_colour(self.rgba))
 
     def changes(self) -> dict:
-        """What `EditorSession.edit_colour` takes: only what differs from the entry."""
+        """What `session.colours.edit` takes: only what differs from the entry."""
         changes = {}
         if self.rgba != self.block.rgba:
             changes["color"] = self.rgba
@@ -317,7 +317,7 @@ def ask_replacement(parent, session: EditorSession, block_id: int) -> int | None
     )
     combo = QtWidgets.QComboBox()
     combo.setObjectName("replacement")
-    others = [palette[i] for i in session.swatch_ids() if i != block_id]
+    others = [palette[i] for i in session.colours.swatch_ids() if i != block_id]
     for other in others:
         combo.addItem(swatch(other.rgba), other.name, other.id)
     combo.setCurrentIndex(combo.findData(palette.nearest(palette[block_id].rgba, exclude={block_id})))

@@ -140,7 +140,7 @@ class LightPanel(QtWidgets.QWidget):
         """The palette's light-giving entries, the light tool's one chosen."""
         with quiet(self.emitter):
             self.emitter.clear()
-            for block in self.session.emitters():
+            for block in self.session.colours.emitters():
                 self.emitter.addItem(swatch(block.color), f"{block.name} (light {block.emission})", block.id)
             if not self.emitter.count():
                 self.emitter.addItem("no colour gives off light", None)

@@ -165,7 +165,7 @@ class Viewport(QtCore.QObject):
         if button == LEFT:
             modifiers = {m.lower().replace("control", "ctrl") for m in event.get("modifiers") or ()}
             if "alt" in modifiers:  # the eyedropper, whatever the tool
-                self.session.pick_block(self.ray(x, y))
+                self.session.colours.pick(self.ray(x, y))
                 self._picking = True
                 return
             self.session.tool.press(self.ray(x, y), frozenset(modifiers))

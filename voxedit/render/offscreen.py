@@ -34,16 +34,21 @@ class OffscreenRenderer:
         """Wall time of `frames` frames drawn and finished on the device (no read-back), in ms; chunks queued
         for the GPU mesher are meshed first."""
         self.renderer.mesh_queued()
-        texture = self._target(size)
+        texture = self.target(size)
         times = []
         for _ in range(frames):
             start = clock()
             self.renderer.draw(texture, camera, settings, time=time)
-            self._read(texture, (1, 1))  # waits for the frame: the device finishes work in order
+            self.finish(texture)
             times.append((clock() - start) * 1000)
         return times
 
-    def _target(self, size: tuple[int, int]) -> wgpu.GPUTexture:
+    def target(self, size: tuple[int, int]) -> wgpu.GPUTexture:
+        """A new texture of `size` (width, height) that `renderer.draw` can draw into and `finish` can wait on.
+
+        For callers that time frames of their own (the bench's draw paths): they make one target and draw
+        into it again and again, so that no frame pays for a texture, and the renderer keeps its view.
+        """
         return self.device.create_texture(
             size=(size[0], size[1], 1),
             format=OFFSCREEN_FORMAT,
@@ -65,9 +70,17 @@ class OffscreenRenderer:
         every chunk queued for the GPU mesher is meshed first.
         """
         self.renderer.mesh_queued()
-        texture = self._target(size)
+        texture = self.target(size)
         stats = self.renderer.draw(texture, camera, settings or RenderSettings(), cull_camera, memory, time)
         return self._read(texture, size), stats
+
+    def finish(self, texture: wgpu.GPUTexture) -> None:
+        """Wait until the device has finished every frame drawn into `texture` so far.
+
+        It reads one pixel back: the device finishes its work in order, so the read returns once the
+        frames before it are done, which is what a frame's wall time has to include.
+        """
+        self._read(texture, (1, 1))
 
     def _read(self, texture: wgpu.GPUTexture, size: tuple[int, int]) -> np.ndarray:
         """The top-left `size` of the texture as a height x width x 4 uint8 image."""

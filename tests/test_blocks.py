@@ -3,7 +3,6 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from voxedit import blocks
 from voxedit.blocks import EMISSION, OPAQUE, block_id, get_block
 
 
@@ -31,7 +30,7 @@ def test_required_blocks_have_their_properties():
 
 
 def test_ids_are_distinct():
-    ids = [b.id for b in blocks.all_blocks()]
+    ids = [b.id for b in BUILTIN.blocks()]
     assert ids == list(range(len(ids)))
 
 
@@ -51,12 +50,12 @@ def test_numpy_ids_accepted():
 
 
 # ------------------------------------------------------------------ palettes
-from voxedit.blocks import BUILTIN, Palette, builtin_blocks  # noqa: E402
+from voxedit.blocks import BUILTIN, Palette  # noqa: E402
 
 
 def test_a_palette_starts_with_the_built_in_blocks():
     palette = Palette()
-    assert [b.name for b in palette] == [b.name for b in blocks.all_blocks()]
+    assert [b.name for b in palette] == [b.name for b in BUILTIN.blocks()]
     assert [b.id for b in palette] == list(range(len(palette)))
     assert palette["stone"] == get_block("stone") and palette[block_id("lava")].emission == 15
     assert len(palette) == 16 and palette.free == 240
@@ -214,7 +213,7 @@ def test_the_built_in_palette_does_not_change():
         BUILTIN.add((1, 2, 3))
     with pytest.raises(ValueError):
         BUILTIN.update("stone", color=(1, 2, 3))
-    assert builtin_blocks() == blocks.all_blocks() == BUILTIN.blocks()
+    assert [b.id for b in BUILTIN.blocks()] == list(range(len(BUILTIN)))
     assert not OPAQUE.flags.writeable
 
 

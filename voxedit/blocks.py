@@ -14,10 +14,9 @@ only, which the renderer shows by rewriting its palette buffer, or the
 opacity, emission or blended pass of an entry, which changes light and
 meshes wherever that id is used.
 
-The module-level names (`OPAQUE`, `EMISSION`, `COLORS`, `ALPHA`, `block_id`,
-`get_block`, `all_blocks`, `block_count`, `resolve`) describe the built-in
-palette, for code that has no world: the terrain generator, the demo, far
-terrain.
+The module-level names (`BUILTIN`, `OPAQUE`, `EMISSION`, `ALPHA`, `block_id`,
+`get_block`) describe the built-in palette, for code that has no world: the
+terrain generator, the demo, far terrain.
 """
 
 from __future__ import annotations
@@ -578,17 +577,11 @@ BUILTIN = Palette()
 BUILTIN._locked = True
 
 #: the built-in palette's tables (read-only): OPAQUE[id] is 1 where that block is opaque, and unused ids
-#: count as opaque (see PaletteTables); EMISSION[id] is its block light, COLORS[id] its RGB bytes,
-#: ALPHA[id] its display opacity (1 for all but blended blocks such as water)
+#: count as opaque (see PaletteTables); EMISSION[id] is its block light, ALPHA[id] its display opacity
+#: (1 for all but blended blocks such as water)
 OPAQUE = BUILTIN.opaque
 EMISSION = BUILTIN.emission
-COLORS = BUILTIN.colors
 ALPHA = BUILTIN.alpha
-
-
-def builtin_blocks() -> tuple[Block, ...]:
-    """The built-in blocks, in id order: the first entries of every palette."""
-    return _BUILTIN_BLOCKS
 
 
 def block_id(name: str) -> int:
@@ -601,25 +594,10 @@ def get_block(key: int | str) -> Block:
     return BUILTIN[key]
 
 
-def all_blocks() -> tuple[Block, ...]:
-    """Every built-in block, in id order."""
-    return _BUILTIN_BLOCKS
-
-
-def block_count() -> int:
-    """How many ids the built-in palette uses."""
-    return len(_BUILTIN_BLOCKS)
-
-
-def resolve(block: int | str) -> int:
-    """A built-in id from an id or a name, validated; ValueError for anything unknown."""
-    return BUILTIN.resolve(block)
-
 
 __all__ = [
     "ALPHA",
     "BUILTIN",
-    "COLORS",
     "EMISSION",
     "MAX_BLOCKS",
     "MAX_LIGHT",
@@ -628,11 +606,7 @@ __all__ = [
     "Palette",
     "PaletteChange",
     "PaletteTables",
-    "all_blocks",
-    "block_count",
     "block_id",
-    "builtin_blocks",
     "get_block",
     "hex_colour",
-    "resolve",
 ]

@@ -40,7 +40,7 @@ def test_undo_and_redo_restore_voxels_and_light_exactly():
     for state in reversed(states[:-1]):
         assert history.undo()
         assert_same(snapshot(world), state)
-    assert not history.undo() and not history.can_undo
+    assert not history.undo() and history.index == 0
     for state in states[1:]:
         assert history.redo()
         assert_same(snapshot(world), state)
@@ -77,7 +77,7 @@ def test_a_new_step_after_undo_forgets_the_undone_ones():
     history.push(Brush("cube", 0, "add", "stone").apply(world, (2, 11, 1)), "b")
     history.undo()
     history.push(Brush("cube", 0, "add", "stone").apply(world, (3, 11, 1)), "c")
-    assert [s.text for s in history.steps] == ["a", "c"] and not history.can_redo
+    assert [s.text for s in history.steps] == ["a", "c"] and history.index == len(history.steps)
 
 
 def test_past_the_budget_the_oldest_steps_are_dropped_and_counted():

@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from voxedit.blocks import ALPHA, OPAQUE, block_count, block_id
+from voxedit.blocks import ALPHA, BUILTIN, OPAQUE, block_id
 from voxedit.demo import SEA_LEVEL, hills_column, hills_world
 from voxedit.kernels.mesh_reference import visible_faces
 from voxedit.kernels.meshing import padded_shape
@@ -219,8 +219,8 @@ def test_buffers_are_made_once_and_reused():
         np.zeros((2, 2, 2), np.float32),
         np.zeros((65, 1, 1), np.uint8),
         np.full((2, 2, 2), -1, np.int64),
-        np.full((2, 2, 2), block_count(), np.int32),
-        np.full((2, 2, 2), block_count(), np.uint8),
+        np.full((2, 2, 2), len(BUILTIN), np.int32),
+        np.full((2, 2, 2), len(BUILTIN), np.uint8),
     ],
     ids=["list", "2-D", "float", "too wide", "negative", "unknown id", "unknown uint8 id"],
 )

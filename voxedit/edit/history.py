@@ -53,14 +53,6 @@ class History:
         return self._index
 
     @property
-    def can_undo(self) -> bool:
-        return self._index > 0 or self._stroke is not None
-
-    @property
-    def can_redo(self) -> bool:
-        return self._index < len(self._steps)
-
-    @property
     def nbytes(self) -> int:
         return sum(step.edit.nbytes for step in self._steps)
 

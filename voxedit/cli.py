@@ -10,6 +10,7 @@ import argparse
 import json
 import os
 import sys
+from dataclasses import replace
 
 from voxedit import __version__
 
@@ -136,13 +137,14 @@ def _render(args) -> int:
             return 1
     else:
         session = EditorSession(World(generator=TerrainGenerator(seed=args.seed)))
-    camera = session.camera
+    camera = session.view.camera
     if args.camera:
         camera = Camera(**{**vars(camera), **dict(zip(("x", "y", "z", "yaw", "pitch"), args.camera))})
     r = args.radius * 32
     world = session.world
     world.ensure_columns((int(camera.x) - r, 0, int(camera.z) - r), (int(camera.x) + r, 1, int(camera.z) + r))
-    session.set_render(
+    session.view.render = replace(
+        session.view.render,
         ao=not args.no_ao,
         overlay=args.overlay,
         wireframe=args.wireframe,
@@ -157,7 +159,7 @@ def _render(args) -> int:
         return 1
     session.set_mesher(args.mesher)
     session.attach_renderer(offscreen.renderer)
-    image, stats = offscreen.render(camera, args.size, session.render, memory=world.memory_stats(), time=args.time)
+    image, stats = offscreen.render(camera, args.size, session.view.render, memory=world.memory_stats(), time=args.time)
     Image.fromarray(image[:, :, :3]).save(args.out)
     if args.stats:
         print(json.dumps(stats.as_dict()))

@@ -50,9 +50,9 @@ def generated(seed: int, camera: Camera, radius: int = 4):
 def test_no_sparkles_along_quad_seams(view):
     seed, camera = view
     offscreen = generated(seed, camera)
-    image, _ = offscreen.render(camera, SIZE, offscreen.session.render)
+    image, _ = offscreen.render(camera, SIZE, offscreen.session.view.render)
     assert isolated_bright(image) == 0
-    again, _ = offscreen.render(camera, SIZE, offscreen.session.render)
+    again, _ = offscreen.render(camera, SIZE, offscreen.session.view.render)
     np.testing.assert_array_equal(image, again)  # a fixed time: repeatable
     offscreen.session.close()
 
@@ -60,8 +60,8 @@ def test_no_sparkles_along_quad_seams(view):
 def test_the_ripple_follows_the_time_it_is_given():
     seed, camera = SEA
     offscreen = generated(seed, camera, radius=1)
-    still, _ = offscreen.render(camera, (160, 90), offscreen.session.render)
-    later, _ = offscreen.render(camera, (160, 90), offscreen.session.render, time=1.0)
+    still, _ = offscreen.render(camera, (160, 90), offscreen.session.view.render)
+    later, _ = offscreen.render(camera, (160, 90), offscreen.session.view.render, time=1.0)
     assert not np.array_equal(still, later)
     offscreen.session.close()
 

@@ -23,7 +23,7 @@ world = s.world
 if kind == "generated":
     # the editor's default world: carve into the land at the spawn, light it, and clear a whole chunk at the
     # surface (air under open sky, which a file must keep: the seed would make land there again)
-    cx, cz = int(s.camera.x) // 32, int(s.camera.z) // 32
+    cx, cz = int(s.view.camera.x) // 32, int(s.view.camera.z) // 32
     x, z = cx * 32 + 16, cz * 32 + 16
     top = int(np.nonzero(world.get_region((x, 0, z), (x + 1, 256, z + 1))[0, :, 0])[0].max())
     s.apply(Brush("sphere", 5, "remove"), (x, top - 2, z))

@@ -1,6 +1,7 @@
 """The session's colours: palette edits as undo steps, the dock's order, palette files, the eyedropper."""
 
 import colorsys
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -27,12 +28,12 @@ def colourful_vox(path, colours: int = 12):
 
 def test_add_edit_delete_are_one_undo_step_each_and_the_brush_follows():
     s = floor_session()
-    s.set_brush(radius=0)
+    s.tools.brush = replace(s.tools.brush, radius=0)
     heard = []
     s.events.palette_changed.connect(heard.append)
     red = s.colours.add((200, 20, 20), "red")
-    assert s.brush.block == red and s.history.steps[-1].text == "Add colour red" and heard[-1].added == {red}
-    s.apply(s.brush.brush(), (3, 11, 3))
+    assert s.tools.brush.block == red and s.history.steps[-1].text == "Add colour red" and heard[-1].added == {red}
+    s.apply(s.tools.brush.brush(), (3, 11, 3))
     s.colours.edit(red, color=(220, 0, 0), emission=7)
     assert s.history.steps[-1].text == "Edit colour red" and s.world.blocklight(3, 12, 3) == 6
     s.history.undo()
@@ -41,28 +42,28 @@ def test_add_edit_delete_are_one_undo_step_each_and_the_brush_follows():
         s.colours.delete(red)
     assert s.colours.in_use(red)
     s.colours.delete(red, "brick")
-    assert s.history.steps[-1].text == "Delete colour red" and s.brush.block == block_id("brick")
+    assert s.history.steps[-1].text == "Delete colour red" and s.tools.brush.block == block_id("brick")
     assert red not in s.palette and s.world.get_voxel(3, 11, 3) == block_id("brick")
     s.history.undo()  # the colour comes back, and the brush that painted with it takes it up again
-    assert s.palette[red].name == "red" and s.world.get_voxel(3, 11, 3) == red and s.brush.block == red
+    assert s.palette[red].name == "red" and s.world.get_voxel(3, 11, 3) == red and s.tools.brush.block == red
     s.history.redo()
-    assert s.brush.block == block_id("brick")
+    assert s.tools.brush.block == block_id("brick")
     s.history.undo()
     steps = len(s.history.steps)
     s.history.undo()
     s.history.undo()  # the brush dab, then the colour itself: the brush goes back to what it had before
-    assert red not in s.palette and s.brush.block == STONE and len(s.history.steps) == steps
+    assert red not in s.palette and s.tools.brush.block == STONE and len(s.history.steps) == steps
 
 
 def test_undoing_an_added_colour_gives_back_the_block_the_brush_had():
     s = floor_session()
     s.set_block("grass")
     pink = s.colours.add((255, 0, 255))
-    assert s.brush.block == pink
+    assert s.tools.brush.block == pink
     s.history.undo()
-    assert pink not in s.palette and s.brush.block == block_id("grass")
+    assert pink not in s.palette and s.tools.brush.block == block_id("grass")
     s.history.redo()
-    assert s.brush.block == pink and s.palette[pink].rgba == (255, 0, 255, 255)
+    assert s.tools.brush.block == pink and s.palette[pink].rgba == (255, 0, 255, 255)
 
 
 def test_the_dock_order_by_hue_puts_greys_last_and_keys_follow_it():
@@ -102,13 +103,13 @@ def test_importing_a_palette_adds_what_is_missing_as_one_step_and_says_so(tmp_pa
 def test_eyedropper_takes_the_block_under_the_cursor_and_hands_back_the_tool():
     s = floor_session()
     s.world.set_voxel(5, 11, 5, "lava")
-    s.set_tool("fill")
-    s.set_tool("eyedropper")
+    s.tools.name = "fill"
+    s.tools.name = "eyedropper"
     s.tool.press(ray_down(5, 5))
-    assert s.brush.block == block_id("lava") and s.tool_name == "fill"
-    assert s.colours.pick(ray_down(9, 9)) == STONE and s.brush.block == STONE
+    assert s.tools.brush.block == block_id("lava") and s.tools.name == "fill"
+    assert s.colours.pick(ray_down(9, 9)) == STONE and s.tools.brush.block == STONE
     assert s.colours.pick((np.array([0.5, 60, 0.5]), np.array([0.0, 1.0, 0.0]))) is None  # sky: nothing changes
-    assert s.brush.block == STONE
+    assert s.tools.brush.block == STONE
 
 
 def test_undoing_an_import_or_a_paste_takes_the_colours_it_added_too(tmp_path):
@@ -131,10 +132,10 @@ def test_a_new_world_never_leaves_the_tools_on_an_entry_it_lacks():
     s = EditorSession(World())
     red = s.colours.add((200, 0, 0))
     s.colours.add((250, 240, 200), "lamp", emission=11)
-    s.set_light(block=s.palette.id_of("lamp"))
+    s.tools.light = replace(s.tools.light, block=s.palette.id_of("lamp"))
     s.set_block(red)
     s.new_canvas()
-    assert s.brush.block == STONE and s.light.block == block_id("torch")
+    assert s.tools.brush.block == STONE and s.tools.light.block == block_id("torch")
     s.preferences()  # the brush's block is an entry of this world: the preferences can be written
 
 
@@ -142,26 +143,26 @@ def test_the_light_tool_places_nothing_when_no_entry_gives_off_light():
     s = floor_session()
     for name in ("torch", "glowstone", "lava"):
         s.colours.edit(name, emission=0)
-    assert s.light.block is None and s.colours.emitters() == []
+    assert s.tools.light.block is None and s.colours.emitters() == []
     heard = []
     s.events.message.connect(heard.append)
-    s.set_tool("light")
+    s.tools.name = "light"
     s.tool.press(ray_down(4, 4))
     s.tool.release()
     assert s.world.get_voxel(4, 11, 4) == 0 and "gives off light" in heard[-1]
     s.history.undo()
-    assert s.light.block == block_id("lava")  # an emitter again (the last one made dark comes back first)
+    assert s.tools.light.block == block_id("lava")  # an emitter again (the last one made dark comes back first)
 
 
 def test_the_eyedropper_shows_no_preview_where_there_is_nothing_to_take():
     s = EditorSession(World())
     s.new_canvas()
-    s.set_tool("eyedropper")
+    s.tools.name = "eyedropper"
     s.tool.hover(ray_down(3, 3))  # the ground grid of the empty canvas
-    assert s.render.preview is None
+    assert s.view.render.preview is None
     s.world.set_voxel(3, 0, 3, "dirt")
     s.tool.hover(ray_down(3, 3))
-    assert s.render.preview[:3] == (3, 0, 3)
+    assert s.view.render.preview[:3] == (3, 0, 3)
 
 
 def test_the_eyedropper_chosen_while_pasting_hands_back_to_the_brush():
@@ -169,9 +170,9 @@ def test_the_eyedropper_chosen_while_pasting_hands_back_to_the_brush():
     s.select(Selection(Box((0, 10, 0), (2, 11, 2))))
     s.copy()
     s.start_paste()
-    s.set_tool("eyedropper")
+    s.tools.name = "eyedropper"
     s.tool.press(ray_down(9, 9))
-    assert s.tool_name == "brush"
+    assert s.tools.name == "brush"
 
 
 def test_a_renderer_attached_twice_hears_each_palette_change_once_and_checks_its_shape():

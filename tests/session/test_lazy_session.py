@@ -46,13 +46,13 @@ def camera_over(cx, cz) -> Camera:
 def test_only_the_stored_chunks_near_the_camera_are_meshed_and_far_ones_dropped(slab_file):
     s = EditorSession.open(slab_file)
     s.set_render_distance(3)
-    s.set_camera(camera_over(4, 4))
+    s.view.camera = camera_over(4, 4)
     assert s.world.memory_stats()["chunks"] == 0
     renderer = NullRenderer()
     s.attach_renderer(renderer)
     assert set(renderer.meshes) == near((4, 4), 3)
     assert s.world.memory_stats()["chunks"] < SIDE * SIDE / 2  # the shown chunks and their neighbours
-    s.set_camera(camera_over(11, 11))
+    s.view.camera = camera_over(11, 11)
     for _ in range(3):
         s.update_streaming()
     assert set(renderer.meshes) == near((11, 11), 3)
@@ -65,7 +65,7 @@ def test_clean_chunks_are_kept_within_the_memory_budget_and_edited_ones_until_sa
     s = EditorSession.open(slab_file)
     s.apply_preferences(Preferences(memory_budget_mib=64, render_distance=4))
     s.memory_budget = 1 << 20  # below the preference's range, so that 16 chunks fill it
-    s.set_camera(camera_over(8, 8))
+    s.view.camera = camera_over(8, 8)
     s.attach_renderer(NullRenderer())
     edited = (8 * 32 + 3, 16, 8 * 32 + 3)
     s.apply(Brush("cube", 0, "add", "glowstone"), edited)
@@ -92,7 +92,7 @@ def test_a_damaged_chunk_is_told_of_when_it_is_read_and_reads_as_missing(slab_fi
     said = []
     s.events.message.connect(said.append)
     s.set_render_distance(2)
-    s.set_camera(camera_over(4, 4))
+    s.view.camera = camera_over(4, 4)
     s.attach_renderer(NullRenderer())
     assert s.world.damaged_chunks == [(4, 0, 5)] and s.world.get_voxel(4 * 32, 3, 5 * 32) == 0
     assert len(said) == 1 and "chunk (4, 0, 5) is damaged" in said[0] and "reads as missing" in said[0]

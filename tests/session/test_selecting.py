@@ -1,5 +1,7 @@
 """Selections, the clipboard, the selection and paste tools, the camera and the canvas, through the session."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -50,7 +52,7 @@ def test_the_session_operations_are_the_api_recorded_in_the_history():
 
 def test_the_selection_tool_draws_a_base_on_a_face_then_a_height():
     s = floor_session()
-    s.set_tool("select")
+    s.tools.name = "select"
     tool = s.tool
     tool.press(ray_down(3, 4))
     tool.drag(ray_down(8, 9))
@@ -66,14 +68,14 @@ def test_the_selection_tool_draws_a_base_on_a_face_then_a_height():
 def test_ctrl_adds_to_the_selection_and_the_wand_selects_a_body():
     s = floor_session()
     s.world.set_region((0, 11, 0), np.full((2, 1, 2), DIRT, np.uint8))
-    s.set_tool("select")
+    s.tools.name = "select"
     for x in (1, 20):
         s.tool.press(ray_down(x, 20), () if x == 1 else ("ctrl",))
         s.tool.release()
         s.tool.press(ray_down(x, 20))  # the height step: a click keeps one layer
         s.tool.release()
     assert s.selection.count == 2 and s.selection.box == Box((1, 10, 20), (21, 11, 21))
-    s.set_selection_shape("wand")
+    s.tools.selection_shape = "wand"
     s.tool.press(ray_down(0, 0))
     s.tool.release()
     assert s.selection.count == 4 and s.selection.box == Box((0, 11, 0), (2, 12, 2))
@@ -93,15 +95,15 @@ def test_the_paste_tool_rests_the_clip_on_the_face_under_the_cursor_and_turns_it
     tool.turn(1)
     assert tool.clip.shape == (1, 1, 3)
     tool.press(ray_down(10, 10))
-    assert s.tool_name == "brush" and seen[-1] is None
+    assert s.tools.name == "brush" and seen[-1] is None
     assert (s.world.get_region((10, 11, 9), (11, 12, 12)) == STONE).all() and s.history.steps[-1].text == "Paste"
 
 
 def test_an_empty_canvas_adds_the_first_voxel_on_its_grid_in_orbit_mode():
     s = EditorSession(world=World())
     s.new_canvas((16, 16, 16), ground=20)
-    assert s.camera_mode == "orbit" and s.canvas.ground == 20 and s.document.metadata["canvas"]
-    s.set_brush(radius=0)
+    assert s.view.camera_mode == "orbit" and s.canvas.ground == 20 and s.document.metadata["canvas"]
+    s.tools.brush = replace(s.tools.brush, radius=0)
     s.tool.press(ray_down(3, 3))
     s.tool.release()
     assert s.world.get_voxel(3, 20, 3) == STONE
@@ -109,20 +111,20 @@ def test_an_empty_canvas_adds_the_first_voxel_on_its_grid_in_orbit_mode():
 
 def test_orbit_pan_zoom_frame_and_home():
     s = floor_session()
-    start = s.camera
+    start = s.view.camera
     pivot = np.array([16.0, 10.0, 16.0])
-    s.set_camera(Camera(x=16, y=30, z=40, pitch=-30))
-    distance = np.linalg.norm(s.camera.position - pivot)
-    s.set_camera(s.camera.orbited(pivot, 90, 0))
-    assert np.linalg.norm(s.camera.position - pivot) == pytest.approx(distance)
-    s.set_camera(s.camera.zoomed(pivot, 0.5))
-    assert np.linalg.norm(s.camera.position - pivot) == pytest.approx(distance / 2)
+    s.view.camera = Camera(x=16, y=30, z=40, pitch=-30)
+    distance = np.linalg.norm(s.view.camera.position - pivot)
+    s.view.camera = s.view.camera.orbited(pivot, 90, 0)
+    assert np.linalg.norm(s.view.camera.position - pivot) == pytest.approx(distance)
+    s.view.camera = s.view.camera.zoomed(pivot, 0.5)
+    assert np.linalg.norm(s.view.camera.position - pivot) == pytest.approx(distance / 2)
     s.select(Selection(Box((0, 10, 0), (32, 11, 32))))
     s.frame()
-    direction = np.asarray(s.selection.box.centre) - s.camera.position
-    assert np.allclose(direction / np.linalg.norm(direction), s.camera.forward(), atol=1e-6)
+    direction = np.asarray(s.selection.box.centre) - s.view.camera.position
+    assert np.allclose(direction / np.linalg.norm(direction), s.view.camera.forward(), atol=1e-6)
     s.home()
-    assert s.camera == start
+    assert s.view.camera == start
 
 
 def test_horizontal_flight_keeps_the_height():
@@ -135,9 +137,9 @@ def test_tab_cycles_the_brush_modes_and_the_preview_is_tinted_by_mode():
     tints = []
     for _ in range(3):
         s.tool.hover(ray_down(5, 5))
-        tints.append(s.render.preview[5])
-        s.cycle_brush_mode()
-    assert s.brush.mode == "add" and len(set(tints)) == 3
+        tints.append(s.view.render.preview[5])
+        s.tools.next_brush_mode()
+    assert s.tools.brush.mode == "add" and len(set(tints)) == 3
     assert tints[2] == tuple(c / 255 for c in (125, 125, 125))  # paint: the block's own colour
 
 
@@ -145,17 +147,17 @@ def test_tab_cycles_the_brush_modes_and_the_preview_is_tinted_by_mode():
 def test_on_an_empty_canvas_a_box_selects_the_grids_layer_and_fill_and_the_wand_take_nothing(ground):
     s = EditorSession(world=World())
     s.new_canvas((16, 16, 16), ground=ground)
-    s.set_tool("select")  # at ground 0 the cell under the grid is below the world: this raised
+    s.tools.name = "select"  # at ground 0 the cell under the grid is below the world: this raised
     s.tool.press(ray_down(3, 3))
     s.tool.drag(ray_down(6, 5))
     s.tool.release()
     assert s.selection.box == Box((3, ground, 3), (7, ground + 1, 6))
-    s.set_tool("fill")  # at ground 20 this flooded the air under the grid
+    s.tools.name = "fill"  # at ground 20 this flooded the air under the grid
     s.tool.press(ray_down(3, 3))
     s.tool.release()
     assert not s.world.get_region((-70, 0, -70), (70, 40, 70)).any() and len(s.history.steps) == 0
-    s.set_tool("select")
-    s.set_selection_shape("wand")
+    s.tools.name = "select"
+    s.tools.selection_shape = "wand"
     s.tool.press(ray_down(9, 9))  # the grid is no body of blocks: the selection stays
     assert s.selection.box == Box((3, ground, 3), (7, ground + 1, 6))
 
@@ -164,7 +166,7 @@ def test_a_base_dragged_down_a_side_face_stops_at_the_bottom_of_the_world():
     world = World()
     world.set_region((0, 0, 0), np.full((4, 4, 4), STONE, np.uint8))
     s = EditorSession(world=world)
-    s.set_tool("select")
+    s.tools.name = "select"
     s.tool.press(((10.0, 2.5, 2.5), (-1.0, 0.0, 0.0)))  # the +x face of the cube, cell (3, 2, 2)
     s.tool.drag(((10.0, -5.0, 2.5), (-1.0, -0.3, 0.0)))  # the plane x = 4 well below y = 0
     s.tool.release()

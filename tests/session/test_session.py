@@ -44,7 +44,7 @@ def test_a_headless_session_generates_on_demand_and_starts_no_threads():
     threads = threading.active_count()
     s = EditorSession()  # the procedural world of seed 1
     assert s.world.generator == TerrainGenerator(seed=1)
-    x, z = int(s.camera.x), int(s.camera.z)
+    x, z = int(s.view.camera.x), int(s.view.camera.z)
     assert s.world.get_voxel(x, 1, z) != 0  # generated the first time it is read
     s.apply(Brush("cube", 1, "add", "glowstone"), (x, 200, z))
     assert s.world.blocklight(x, 202, z) == 14
@@ -77,7 +77,7 @@ def test_replace_world_is_followed_by_the_renderer_and_the_history():
     other = World()
     other.set_voxel(100, 5, 100, "stone")
     s.replace_world(other, Camera(x=1.0))
-    assert replaced == [other] and s.world is other and s.camera.x == 1.0
+    assert replaced == [other] and s.world is other and s.view.camera.x == 1.0
     assert set(renderer.meshes) == {(3, 0, 3)} and s.history.steps == () and not s.modified
     s.apply(Brush("cube", 0, "add", "stone"), (101, 5, 100))  # the new world's changes are meshed
     assert renderer.meshes[(3, 0, 3)].culled_faces == 10
@@ -98,15 +98,15 @@ def test_events_tell_the_title_the_tool_and_the_brush():
     s = EditorSession(world=floor_world())
     heard = []
     s.events.document_changed.connect(lambda: heard.append("document"))
-    s.events.tool_changed.connect(heard.append)
-    s.events.brush_changed.connect(lambda brush: heard.append(brush.radius))
+    s.tools.events.name.connect(heard.append)
+    s.tools.events.brush.connect(lambda brush: heard.append(brush.radius))
     s.apply(Brush("cube", 0, "add", "stone"), (1, 11, 1))
-    s.set_tool("fill")
-    s.set_brush(radius=5)
+    s.tools.name = "fill"
+    s.tools.brush = replace(s.tools.brush, radius=5)
     assert heard == ["document", "fill", 5]
     with pytest.raises(ValueError):
-        s.set_brush(radius=99)
-    assert s.brush.radius == 5
+        s.tools.brush = replace(s.tools.brush, radius=99)
+    assert s.tools.brush.radius == 5
 
 
 def test_preferences_written_and_read_back_are_the_same():
@@ -122,7 +122,7 @@ def test_preferences_written_and_read_back_are_the_same():
     assert Preferences.load(store) == prefs
     again = EditorSession(world=World())
     again.apply_preferences(Preferences.load(store))
-    assert again.preferences() == prefs and again.render.fog_chunks == 12
+    assert again.preferences() == prefs and again.view.render.fog_chunks == 12
 
 
 def ray_down(x, z, y=40.0):
@@ -131,7 +131,7 @@ def ray_down(x, z, y=40.0):
 
 def test_a_brush_stroke_with_rays_is_one_undo_step_and_esc_takes_it_back():
     s = EditorSession(world=floor_world())
-    s.set_brush(radius=0)
+    s.tools.brush = replace(s.tools.brush, radius=0)
     tool = s.tool
     tool.press(ray_down(4, 4))
     for x in range(5, 12):
@@ -148,13 +148,13 @@ def test_a_brush_stroke_with_rays_is_one_undo_step_and_esc_takes_it_back():
 
 def test_the_hover_preview_shows_where_a_click_would_act():
     s = EditorSession(world=floor_world())
-    s.set_brush(radius=3, shape="cube")
+    s.tools.brush = replace(s.tools.brush, radius=3, shape="cube")
     s.tool.hover(ray_down(6, 7))
-    assert s.render.preview[:5] == (6, 11, 7, 3, "cube")
-    s.set_tool("fill")
-    assert s.render.preview is None
+    assert s.view.render.preview[:5] == (6, 11, 7, 3, "cube")
+    s.tools.name = "fill"
+    assert s.view.render.preview is None
     s.tool.hover(ray_down(6, 7))
-    assert s.render.preview[:5] == (6, 10, 7, 0, "cube")
+    assert s.view.render.preview[:5] == (6, 10, 7, 0, "cube")
 
 
 def test_autosave_goes_to_the_app_data_folder_while_untitled_and_recover_brings_it_back(tmp_path):

@@ -13,7 +13,7 @@ def test_every_tool_the_editor_knows_is_registered_once_with_its_key():
     assert keys == ["B", "G", "T", "M", "I"] and len(set(keys)) == len(keys)
     assert tool_info("paste").text is None  # reached through Paste and Import, not the menu
     session = EditorSession(World())
-    assert {name: type(tool).name for name, tool in session.tools.items()} == {n: n for n in tool_names()}
+    assert {name: type(tool).name for name, tool in session.toolbox.items()} == {n: n for n in tool_names()}
 
 
 def test_a_new_tool_is_one_registered_class(monkeypatch):
@@ -28,7 +28,7 @@ def test_a_new_tool_is_one_registered_class(monkeypatch):
             self.pressed.append(ray)
 
     session = EditorSession(World())
-    session.set_tool("stamp")
+    session.tools.name = "stamp"
     session.tool.press(((0, 0, 0), (0, -1, 0)))
     assert session.tool.pressed and StampTool.name == "stamp"
     assert [tool.name for tool in menu_tools()] == ["brush", "fill", "light", "select", "stamp", "eyedropper"]
@@ -38,4 +38,4 @@ def test_a_new_tool_is_one_registered_class(monkeypatch):
 
 def test_an_unknown_tool_is_refused_by_name():
     with pytest.raises(ValueError, match="unknown tool 'chisel'.*brush"):
-        EditorSession(World()).set_tool("chisel")
+        EditorSession(World()).tools.name = "chisel"

@@ -90,19 +90,22 @@ def amplified(kind: str) -> bytes:
         return vox_file(big, transform(0, 1), group(1, [2] * 200), transform(2, 3), shape(3))
     if kind == "17-models-of-256^3":
         return vox_file(*[model((256, 256, 256), []) for _ in range(17)])
-    if kind == "two-voxels-far-apart":
-        far = transform(2, 4, {"_t": "-1000000000 0 0"}) + transform(3, 4, {"_t": "1000000000 0 0"})
-        return vox_file(one, transform(0, 1), group(1, [2, 3]), far, shape(4))
+    if kind == "100,000-instances":  # past MAX_INSTANCES: refused as the walk finds them
+        return vox_file(one, transform(0, 1), group(1, [2] * 100_000), transform(2, 3), shape(3))
+    if kind == "a-solid-teardown-model":  # 5 M voxels in 5 KB, past MAX_VOXELS: refused once inflated
+        size = struct.pack("<3i", 256, 256, 80)
+        return vox_file(chunk(b"SIZE", size), chunk(b"TDCZ", size + zlib.compress(bytes([1]) * (256 * 256 * 80), 9)))
     # a million visits of a node that is not there: 1000 groups of 1000
     return vox_file(one, transform(0, 1), group(1, [2] * 1000), group(2, [9] * 1000))
 
 
 @pytest.mark.parametrize(
-    "kind", ["200-instances-of-256^3", "17-models-of-256^3", "two-voxels-far-apart", "a-million-steps"]
+    "kind",
+    ["200-instances-of-256^3", "17-models-of-256^3", "100,000-instances", "a-solid-teardown-model", "a-million-steps"],
 )
 def test_a_small_file_that_asks_for_too_much_is_refused_before_anything_is_made(tmp_path, kind):
     data = amplified(kind)
-    assert len(data) < 10_000
+    assert len(data) < (1_000_000 if kind == "100,000-instances" else 10_000)
     tracemalloc.start()  # numpy reports its arrays to it: the peak is what the reader asked for
     started = time.perf_counter()
     try:

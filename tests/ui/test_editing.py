@@ -38,11 +38,11 @@ def test_click_adds_a_block_on_the_face_under_the_cursor(qtbot, window):
 def test_the_brush_preview_follows_the_pointer_and_goes_when_it_leaves(qtbot, window):
     canvas = window.viewport.canvas
     qtbot.mouseMove(canvas, centre(window))
-    qtbot.waitUntil(lambda: window.session.render.preview is not None, timeout=5_000)
+    qtbot.waitUntil(lambda: window.session.view.render.preview is not None, timeout=5_000)
     QtWidgets.QApplication.sendEvent(canvas, QtCore.QEvent(QtCore.QEvent.Type.Leave))
-    qtbot.waitUntil(lambda: window.session.render.preview is None, timeout=5_000)
-    window.session.set_camera(window.session.camera.moved(1, 0, 0))  # flying on does not bring it back
-    assert window.session.render.preview is None
+    qtbot.waitUntil(lambda: window.session.view.render.preview is None, timeout=5_000)
+    window.session.view.camera = window.session.view.camera.moved(1, 0, 0)  # flying on does not bring it back
+    assert window.session.view.render.preview is None
 
 
 def test_palette_choice_changes_what_is_placed(qtbot, window):
@@ -53,7 +53,7 @@ def test_palette_choice_changes_what_is_placed(qtbot, window):
 
 def test_number_key_picks_a_block(qtbot, window):
     qtbot.keyClick(window.viewport.canvas, QtCore.Qt.Key.Key_2)  # the second block: dirt
-    assert window.session.brush.block == DIRT
+    assert window.session.tools.brush.block == DIRT
     assert window.docks["palette"].widget().current_id() == DIRT
 
 
@@ -98,7 +98,7 @@ def test_a_drag_stroke_is_one_undo_step(qtbot, window):
 
 def test_a_drag_stroke_seen_at_an_angle_keeps_to_the_surface_it_started_on(qtbot, window):
     """Each dab used to land on the one before, and the stroke climbed toward the camera."""
-    window.session.set_camera(Camera(x=8.5, y=16.0, z=30.0, yaw=0.0, pitch=-35.0))
+    window.session.view.camera = Camera(x=8.5, y=16.0, z=30.0, yaw=0.0, pitch=-35.0)
     canvas = window.viewport.canvas
     start = centre(window)
     qtbot.mousePress(canvas, QtCore.Qt.MouseButton.LeftButton, pos=start)
@@ -220,7 +220,7 @@ def test_fill_follows_the_mirror_planes(qtbot, window):
     panel.mirror_x_at.setValue(12)
     panel.mirror_x.setChecked(True)
     click_swatch(qtbot, window, block_id("sand"))
-    window.session.set_tool("fill")
+    window.session.tools.name = "fill"
     click(qtbot, window)
     qtbot.waitUntil(lambda: world.get_voxel(17, 11, 7) == block_id("sand"), timeout=5_000)
     assert (world.get_region((6, 11, 6), (9, 12, 9)) == block_id("sand")).all()

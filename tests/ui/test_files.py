@@ -88,11 +88,11 @@ def test_the_error_of_a_slow_open_is_not_hidden_behind_its_progress_dialog(monke
 
 
 def test_open_restores_the_saved_camera(monkeypatch, window, tmp_path):
-    window.session.set_camera(Camera(x=1.0, y=50.0, z=2.0, yaw=33.0, pitch=-10.0))
+    window.session.view.camera = Camera(x=1.0, y=50.0, z=2.0, yaw=33.0, pitch=-10.0)
     save_as(monkeypatch, window, tmp_path / "a.voxw")
-    window.session.set_camera(Camera())
+    window.session.view.camera = Camera()
     assert window.files.open(str(tmp_path / "a.voxw"))
-    assert window.session.camera.yaw == 33.0 and window.session.camera.y == 50.0
+    assert window.session.view.camera.yaw == 33.0 and window.session.view.camera.y == 50.0
     assert window.session.world.get_voxel(0, 10, 0) == STONE
 
 
@@ -121,9 +121,9 @@ def test_an_autosave_is_offered_when_the_next_editor_opens_its_world(monkeypatch
 def test_an_import_placed_from_its_preview_is_named_after_its_file(window):
     window.files.preview_vox(str(SHARED_VOX / "chr_knight.vox"))  # what Ctrl+I shows once a file is chosen
     session, canvas = window.session, window.viewport.canvas
-    assert session.tool_name == "paste"
+    assert session.tools.name == "paste"
     session.tool.press(window.viewport.ray(canvas.width() / 2, canvas.height() / 2))
-    assert session.tool_name != "paste" and window.history.stack.text(0) == "Import chr_knight.vox"
+    assert session.tools.name != "paste" and window.history.stack.text(0) == "Import chr_knight.vox"
     box = session.selection.box  # the placed model
     assert int((session.world.get_region(box.lo, box.hi) != 0).sum()) == 398
     assert window.history.stack.count() == 1  # the model and its colours: one step

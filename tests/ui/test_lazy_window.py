@@ -34,7 +34,7 @@ def test_the_window_draws_the_stored_chunks_around_the_camera_and_follows_it(mak
     qtbot.waitUntil(lambda: set(entries) == expected, timeout=10_000)
     assert window.session.world.memory_stats()["chunks"] < 24 * 6 / 2
     session = window.session
-    session.set_camera(Camera(x=18 * 32 + 16.0, y=60.0, z=2 * 32 + 16.0, yaw=90.0, pitch=-40.0))
+    session.view.camera = Camera(x=18 * 32 + 16.0, y=60.0, z=2 * 32 + 16.0, yaw=90.0, pitch=-40.0)
     moved = {k for k in near((18, 2), 3) if 0 <= k[0] < 24 and 0 <= k[2] < 6}
     qtbot.waitUntil(lambda: set(entries) == moved, timeout=10_000)
     np.testing.assert_array_equal(session.world.get_region((0, 0, 0), (4, 32, 4)), STONE)

@@ -1,5 +1,7 @@
 """The real main window, off-screen: it opens, draws, and its View toggles change the picture."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from PySide6 import QtCore, QtGui, QtWidgets
@@ -45,29 +47,29 @@ def test_view_toggles_change_the_image(qtbot, window, name):
     window.view_actions[name].trigger()
     after = next_frame(qtbot, window)
     changed = (np.abs(before.astype(int) - after.astype(int)).max(axis=2) > 10).mean()
-    assert changed > 0.005, (changed, window.session.render, window.viewport.frames_drawn)
+    assert changed > 0.005, (changed, window.session.view.render, window.viewport.frames_drawn)
 
 
 def test_overlays_are_exclusive(window):
     window.view_actions["quads"].trigger()
     window.view_actions["light"].trigger()
     assert not window.view_actions["quads"].isChecked()
-    assert window.session.render.overlay == "light"
+    assert window.session.view.render.overlay == "light"
 
 
 def test_view_toggles_follow_the_session(window):
-    window.session.set_render(wireframe=True, overlay="quads")
+    window.session.view.render = replace(window.session.view.render, wireframe=True, overlay="quads")
     assert window.view_actions["wireframe"].isChecked() and window.view_actions["quads"].isChecked()
-    window.session.set_render(overlay="none")
+    window.session.view.render = replace(window.session.view.render, overlay="none")
     assert not window.view_actions["quads"].isChecked()
 
 
 def test_w_key_flies_forward_and_freeze_keeps_the_culling_camera(qtbot, window):
     canvas = window.viewport.canvas
-    start_z = window.session.camera.z
+    start_z = window.session.view.camera.z
     window.view_actions["freeze"].trigger()
     qtbot.keyPress(canvas, QtCore.Qt.Key.Key_W)
-    qtbot.waitUntil(lambda: window.session.camera.z < start_z - 1, timeout=10_000)
+    qtbot.waitUntil(lambda: window.session.view.camera.z < start_z - 1, timeout=10_000)
     qtbot.keyRelease(canvas, QtCore.Qt.Key.Key_W)
     assert window.viewport.cull_camera.z == start_z
 
@@ -88,16 +90,16 @@ def test_a_dialog_that_takes_the_keyboard_releases_held_keys(qtbot, window):
     window.findChild(QtGui.QAction, "export_mesh").trigger()  # Ctrl+Shift+E: the export box dialog
     assert closed == [True]
     assert window.viewport.held_keys == frozenset()
-    y = window.session.camera.y
+    y = window.session.view.camera.y
     qtbot.wait(200)
-    assert window.session.camera.y == y  # not sinking
+    assert window.session.view.camera.y == y  # not sinking
 
 
 def test_occlusion_toggle_is_on_by_default_and_follows_the_session(window):
-    assert window.view_actions["occlusion"].isChecked() and window.session.render.occlusion_culling
+    assert window.view_actions["occlusion"].isChecked() and window.session.view.render.occlusion_culling
     window.view_actions["occlusion"].trigger()
-    assert not window.session.render.occlusion_culling
-    window.session.set_render(occlusion_culling=True)
+    assert not window.session.view.render.occlusion_culling
+    window.session.view.render = replace(window.session.view.render, occlusion_culling=True)
     assert window.view_actions["occlusion"].isChecked()
 
 
@@ -168,4 +170,4 @@ def test_the_tools_menu_is_the_registry(floor_window, monkeypatch):
     entries = [(a.text(), a.shortcut().toString()) for a in menu.actions() if a.objectName() in window.tool_actions]
     assert entries == [(tool.text, tool.shortcut) for tool in menu_tools()]
     window.tool_actions["fill"].trigger()
-    assert window.session.tool_name == "fill" and window.statusBar().currentMessage().startswith("Fill:")
+    assert window.session.tools.name == "fill" and window.statusBar().currentMessage().startswith("Fill:")

@@ -74,15 +74,15 @@ def test_alt_click_and_the_i_tool_take_the_block_under_the_cursor(qtbot, window)
     qtbot.mouseClick(
         window.viewport.canvas, QtCore.Qt.MouseButton.LeftButton, QtCore.Qt.KeyboardModifier.AltModifier, centre(window)
     )
-    qtbot.waitUntil(lambda: session.brush.block == LAVA, timeout=5_000)
+    qtbot.waitUntil(lambda: session.tools.brush.block == LAVA, timeout=5_000)
     assert panel(window).current_id() == LAVA and window.history.stack.count() == 0  # nothing placed
     assert "Picked lava" in window.statusBar().currentMessage()
     session.world.set_voxel(8, 10, 8, "dirt")
     qtbot.keyClick(window.viewport.canvas, QtCore.Qt.Key.Key_I)
     assert window.tool_actions["eyedropper"].isChecked()
     click(qtbot, window)
-    qtbot.waitUntil(lambda: session.brush.block == DIRT, timeout=5_000)
-    assert session.tool_name == "brush" and window.tool_actions["brush"].isChecked()
+    qtbot.waitUntil(lambda: session.tools.brush.block == DIRT, timeout=5_000)
+    assert session.tools.name == "brush" and window.tool_actions["brush"].isChecked()
     assert window.history.stack.count() == 0
 
 
@@ -95,20 +95,20 @@ def test_deleting_a_used_colour_asks_which_replaces_it(qtbot, window, monkeypatc
     qtbot.mouseClick(panel(window).delete, QtCore.Qt.MouseButton.LeftButton)
     assert asked == [green] and green not in window.session.palette
     qtbot.waitUntil(lambda: panel(window).item_of(green) is None)
-    assert window.session.world.get_voxel(8, 11, 8) == DIRT and window.session.brush.block == DIRT
+    assert window.session.world.get_voxel(8, 11, 8) == DIRT and window.session.tools.brush.block == DIRT
     click_swatch(qtbot, window, STONE)
     assert not panel(window).delete.isEnabled()  # built-in blocks stay
 
 
 def test_keys_choose_the_first_nine_swatches_as_shown(qtbot, window):
     qtbot.keyClick(window.viewport.canvas, QtCore.Qt.Key.Key_2)
-    assert window.session.brush.block == DIRT
+    assert window.session.tools.brush.block == DIRT
     qtbot.mouseClick(panel(window).sort, QtCore.Qt.MouseButton.LeftButton)
     first = window.session.colours.swatch_ids()[0]
     assert first != STONE
     qtbot.waitUntil(lambda: panel(window).list.item(0).data(palette_panel.ID_ROLE) == first)
     qtbot.keyClick(window.viewport.canvas, QtCore.Qt.Key.Key_1)
-    assert window.session.brush.block == first
+    assert window.session.tools.brush.block == first
     texts = {a.text() for a in window.findChildren(QtGui.QAction)}
     assert f"Block 1: {window.session.palette[first].name}" in texts
 
@@ -143,7 +143,7 @@ def test_a_glowing_colour_is_offered_by_the_lights_dock(qtbot, window, monkeypat
     emitter = window.docks["light"].widget().emitter
     assert emitter.findData(green) >= 0 and "(light 10)" in emitter.itemText(emitter.findData(green))
     emitter.setCurrentIndex(emitter.findData(green))
-    assert window.session.light.block == green and window.session.tool_name == "light"
+    assert window.session.tools.light.block == green and window.session.tools.name == "light"
 
 
 def test_an_unused_colour_goes_without_a_question_and_the_replacement_offered_is_the_nearest(

@@ -1,5 +1,7 @@
 """Selections and the clipboard in the real window: drag a selection, copy, paste turned, undo, redo, export."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from PySide6 import QtCore, QtGui, QtWidgets
@@ -29,7 +31,7 @@ def pixel(window, point) -> QtCore.QPoint:
     """Where a world point shows in the canvas."""
     canvas = window.viewport.canvas
     width, height = canvas.width(), canvas.height()
-    camera = Camera(**{**vars(window.session.camera), "aspect": width / height})
+    camera = Camera(**{**vars(window.session.view.camera), "aspect": width / height})
     clip = camera.view_projection() @ np.array([*point, 1.0])
     x, y = clip[:2] / clip[3]
     return QtCore.QPoint(round((x + 1) / 2 * width), round((1 - y) / 2 * height))
@@ -54,7 +56,7 @@ def drag(qtbot, canvas, start, end, modifier=QtCore.Qt.KeyboardModifier.NoModifi
 def test_drag_a_selection_copy_paste_turned_undo_redo_and_export(qtbot, window, tmp_path, monkeypatch):
     session, canvas = window.session, window.viewport.canvas
     key(qtbot, window, QtCore.Qt.Key.Key_M)
-    assert session.tool_name == "select"
+    assert session.tools.name == "select"
     drag(qtbot, canvas, top_of(window, 4, 4), top_of(window, 7, 5))
     qtbot.mouseClick(canvas, QtCore.Qt.MouseButton.LeftButton, pos=top_of(window, 5, 5))  # the height: one layer
     qtbot.waitUntil(lambda: not session.tool.drawing, timeout=5_000)  # the canvas hands clicks over in its loop
@@ -64,17 +66,17 @@ def test_drag_a_selection_copy_paste_turned_undo_redo_and_export(qtbot, window, 
     assert QtWidgets.QApplication.clipboard().mimeData().hasFormat(CLIP_MIME)
     np.testing.assert_array_equal(session.clipboard.voxels[:, 0, :], [[DIRT] * 2] * 3 + [[STONE] * 2])
     key(qtbot, window, QtCore.Qt.Key.Key_V, QtCore.Qt.KeyboardModifier.ControlModifier)
-    assert session.tool_name == "paste"
+    assert session.tools.name == "paste"
     key(qtbot, window, QtCore.Qt.Key.Key_R)  # a quarter turn: 4 x 2 becomes 2 x 4
     qtbot.mouseMove(canvas, top_of(window, 20, 20))
     qtbot.waitUntil(lambda: session.tool.at is not None, timeout=5_000)
     at = session.tool.at
     assert session.tool.clip.shape == (2, 1, 4) and at[1] == 11
     qtbot.mouseClick(canvas, QtCore.Qt.MouseButton.LeftButton, pos=top_of(window, 20, 20))
-    qtbot.waitUntil(lambda: session.tool_name == "select", timeout=5_000)  # placed: back to the tool before
+    qtbot.waitUntil(lambda: session.tools.name == "select", timeout=5_000)  # placed: back to the tool before
     pasted = session.world.get_region(at, (at[0] + 2, 12, at[2] + 4))[:, 0, :]
     np.testing.assert_array_equal(pasted, np.rot90(session.clipboard.voxels, 1, axes=(0, 2))[:, 0, :])
-    assert session.tool_name == "select" and window.history.stack.count() == 1
+    assert session.tools.name == "select" and window.history.stack.count() == 1
     key(qtbot, window, QtCore.Qt.Key.Key_Z, QtCore.Qt.KeyboardModifier.ControlModifier)
     assert not session.world.get_region(at, (at[0] + 2, 12, at[2] + 4)).any()
     key(qtbot, window, QtCore.Qt.Key.Key_Y, QtCore.Qt.KeyboardModifier.ControlModifier)
@@ -103,18 +105,20 @@ def test_arrows_nudge_the_selection_alt_moves_what_it_holds_and_esc_deselects(qt
 def test_tab_cycles_brush_modes_and_o_orbits(qtbot, window):
     session = window.session
     key(qtbot, window, QtCore.Qt.Key.Key_Tab)
-    assert session.brush.mode == "remove"
+    assert session.tools.brush.mode == "remove"
     key(qtbot, window, QtCore.Qt.Key.Key_O)
-    assert session.camera_mode == "orbit" and window.view_actions["orbit"].isChecked()
-    before = session.camera
+    assert session.view.camera_mode == "orbit" and window.view_actions["orbit"].isChecked()
+    before = session.view.camera
     canvas = window.viewport.canvas
     start = top_of(window, 16, 16)
     qtbot.mousePress(canvas, QtCore.Qt.MouseButton.RightButton, pos=start)
     qtbot.mouseMove(canvas, start + QtCore.QPoint(60, 0))
     qtbot.mouseRelease(canvas, QtCore.Qt.MouseButton.RightButton, pos=start + QtCore.QPoint(60, 0))
-    qtbot.waitUntil(lambda: session.camera.yaw != before.yaw, timeout=5_000)
+    qtbot.waitUntil(lambda: session.view.camera.yaw != before.yaw, timeout=5_000)
     pivot = np.array([16.5, 10.5, 16.5])
-    assert np.linalg.norm(session.camera.position - pivot) == pytest.approx(np.linalg.norm(before.position - pivot))
+    assert np.linalg.norm(session.view.camera.position - pivot) == pytest.approx(
+        np.linalg.norm(before.position - pivot)
+    )
 
 
 def test_the_status_bar_says_what_is_under_the_cursor(qtbot, window):
@@ -163,7 +167,7 @@ def test_a_canvas_shows_its_grid_and_outline_and_keeps_them_while_the_brush_prev
     assert len(segments) == len(colors) == grid + 12  # and the canvas box's 12 edges
     assert np.allclose(segments[:grid, :, 1], 4.002)  # the grid lies on the ground, a hair above it
     for x in (2, 3):
-        session.set_preview((x, 4, 5, 1, "cube", (1.0, 0.5, 0.0)))
+        session.view.render = replace(session.view.render, preview=(x, 4, 5, 1, "cube", (1.0, 0.5, 0.0)))
         assert len(renderer.lines[0]) == grid + 12 + 12  # the preview's box beside them
-    session.set_preview(None)
+    session.view.render = replace(session.view.render, preview=None)
     np.testing.assert_array_equal(renderer.lines[0], segments)

@@ -18,8 +18,8 @@ def test_window_streams_terrain_around_the_camera(qtbot, make_window):
     assert window.viewport.last_stats.triangles > 0
     qtbot.waitUntil(lambda: not window.stream_status.progress.isVisible(), timeout=5_000)  # the first area is in
     start = {c for c in session.world.generated_columns()}
-    camera = session.camera
-    session.set_camera(replace(camera, x=camera.x + 32 * 12))  # fly far east
+    camera = session.view.camera
+    session.view.camera = replace(camera, x=camera.x + 32 * 12)  # fly far east
     moved = streamer.centre[0] + 12
     qtbot.waitUntil(
         lambda: streamer.centre[0] == moved and streamer.loaded_fraction == 1.0 and not streamer.in_flight,

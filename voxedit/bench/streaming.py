@@ -120,7 +120,7 @@ def _first_frame_s(path: Path, distance: int = 8) -> float:
     session.set_render_distance(distance)
     session.attach_renderer(offscreen.renderer)
     _wait_for_meshes(session, executor)
-    offscreen.render(session.camera, (1280, 720), session.render)
+    offscreen.render(session.view.camera, (1280, 720), session.view.render)
     seconds = time.perf_counter() - start
     assert session.stored_streamer.queued == 0
     session.close()
@@ -147,19 +147,19 @@ def _fly_stored_rows(path: Path, fly_seconds: float) -> list[Row]:
     session = EditorSession.open(path, executor=executor)
     session.attach_renderer(offscreen.renderer)
     _wait_for_meshes(session, executor)
-    camera = session.camera
+    camera = session.view.camera
     frames, last = [], time.perf_counter()
     start, updated = last, 0.0
     while time.perf_counter() - start < fly_seconds:
         now = time.perf_counter()
         camera = replace(camera, x=camera.x + 40.0 * (now - last))
         last = now
-        session.set_camera(camera)
+        session.view.camera = camera
         if now - updated > 0.1:  # as the window's timer does
             session.update_streaming()
             updated = now
         executor.poll()
-        frames += offscreen.frame_ms(camera, (640, 360), session.render, 1)
+        frames += offscreen.frame_ms(camera, (640, 360), session.view.render, 1)
     session.close()
     executor.shutdown()
     frames = frames[len(frames) // 10 :]

@@ -8,7 +8,7 @@ included.
 """
 
 from voxedit.edit.brush import MAX_RADIUS, MODES, SHAPES, Brush
-from voxedit.edit.clipboard import PASTE_MODES, Clip, copy, move, paste
+from voxedit.edit.clipboard import MAX_CLIP_CELLS, PASTE_MODES, Clip, ClipFormatError, copy, move, paste
 from voxedit.edit.edits import Edit, EditGroup, commit
 from voxedit.edit.fill import Fill, FillResult
 from voxedit.edit.history import History
@@ -17,6 +17,7 @@ from voxedit.edit.picking import Hit, pick
 from voxedit.edit.selection import Box, Selection, fill_selection, replace_in_selection, select_block, select_connected
 
 __all__ = [
+    "MAX_CLIP_CELLS",
     "MAX_RADIUS",
     "MODES",
     "PASTE_MODES",
@@ -24,6 +25,7 @@ __all__ = [
     "Box",
     "Brush",
     "Clip",
+    "ClipFormatError",
     "Edit",
     "EditGroup",
     "Fill",

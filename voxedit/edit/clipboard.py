@@ -9,11 +9,23 @@ the nearest colour there. Pastes and moves go through `commit`, the one edit
 path, as one undoable edit over the box they touch, so a move whose source
 and target overlap comes out right. (Entries a paste adds stay in the
 palette when the paste is undone.)
+
+A clip travels between windows as bytes on the system clipboard, where any
+program may have put anything: `Clip.from_bytes` raises ClipFormatError,
+and only that, for every input that is not a clip `to_bytes` wrote. A clip
+holds at most MAX_CLIP_CELLS cells and is at most WORLD_HEIGHT high, which
+its header declares and which is checked before anything is decompressed
+(and then at most that many bytes are): a paste records 10 bytes for each
+cell it changes (its index, the old and the new block), so 2^25 cells keep
+one paste within the undo history's default budget (512 MiB) with room to
+spare for the copies a paste makes on the way.
 """
 
 from __future__ import annotations
 
 import json
+import math
+import reprlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,7 +40,17 @@ from voxedit.world import WORLD_HEIGHT, World
 PASTE_MODES = ("replace", "merge")
 #: what a clip is called on a system clipboard
 CLIP_MIME = "application/x-voxedit-clip"
+#: the most cells a clip read from bytes may hold (see the module docstring)
+MAX_CLIP_CELLS = 2**25
 _MAGIC = b"voxedit-clip\n"
+_MAX_HEADER = 2**20  # bytes of a clip's JSON header: 255 block records take some 25 KB
+_HEADER_KEYS = {"shape", "origin", "blocks"}
+_MAX_COORDINATE = 2**63  # an origin within what a world file keys its chunks by (64-bit integers)
+
+
+class ClipFormatError(ValueError):
+    """Bytes that are not a clip `Clip.to_bytes` wrote, or declare one past MAX_CLIP_CELLS; the message
+    says what is wrong."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -78,21 +100,19 @@ class Clip:
 
     @classmethod
     def from_bytes(cls, data: bytes) -> Clip:
-        """The clip `to_bytes` wrote; ValueError for anything else."""
-        try:
-            if not data.startswith(_MAGIC):
-                raise ValueError("not a voxedit clip")
-            header, body = data[len(_MAGIC) :].split(b"\n", 1)
-            meta = json.loads(header)
-            shape = tuple(int(v) for v in meta["shape"])
-            size = int(np.prod(shape))
-            if len(shape) != 3 or min(shape) < 0 or size > 1 << 30:
-                raise ValueError(f"a clip of shape {shape} is out of bounds")
-            raw = zstandard.ZstdDecompressor().decompress(body, max_output_size=size)
-            blocks = None if meta.get("blocks") is None else _blocks_of(meta["blocks"])
-            return cls(np.frombuffer(raw, np.uint8).reshape(shape), tuple(meta["origin"]), blocks)
-        except (KeyError, TypeError, AttributeError, json.JSONDecodeError, zstandard.ZstdError) as error:
-            raise ValueError(f"damaged clip: {error}") from None
+        """The clip `to_bytes` wrote. ClipFormatError for anything else (see the module docstring): a
+        clip past MAX_CLIP_CELLS cells or the world's height is refused from its header, before its
+        cells are decompressed."""
+        meta, body = _header(data)
+        shape = _shape(meta["shape"])
+        origin = _integers("origin", meta["origin"], -_MAX_COORDINATE, _MAX_COORDINATE)
+        blocks = None if meta.get("blocks") is None else _blocks_of(meta["blocks"])
+        voxels = np.frombuffer(_cells(body, math.prod(shape)), np.uint8).reshape(shape)
+        if blocks is not None:
+            unknown = [int(i) for i in np.flatnonzero(present_ids(voxels)) if i and i not in blocks]
+            if unknown:
+                raise ClipFormatError(f"damaged clip: its cells hold ids {unknown} that its blocks do not list")
+        return cls(voxels, origin, blocks)
 
 
 def copy(world: World, selection: Selection) -> Clip:
@@ -146,14 +166,68 @@ def preview_voxels(clip: Clip, palette: Palette) -> np.ndarray:
     return clip.voxels if table is None else table[clip.voxels]
 
 
-def _blocks_of(records: dict) -> dict[int, Block]:
-    """The blocks of a clip's header; ValueError for bad ones."""
+def _header(data: bytes) -> tuple[dict, bytes]:
+    """The JSON header of a clip's bytes (an object of shape, origin and maybe blocks) and the bytes after
+    it. The header line is at most _MAX_HEADER bytes, and any JSON error is a ClipFormatError: a bad
+    character, `Infinity`, a nesting too deep for the parser."""
+    if not data.startswith(_MAGIC):
+        raise ClipFormatError("not a voxedit clip: it does not start with 'voxedit-clip'")
+    end = data.find(b"\n", len(_MAGIC), len(_MAGIC) + _MAX_HEADER + 1)
+    if end < 0:
+        raise ClipFormatError(f"damaged clip: no header line of at most {_MAX_HEADER:,} bytes")
+    try:
+        meta = json.loads(data[len(_MAGIC) : end])
+    except (ValueError, RecursionError) as error:  # JSONDecodeError and UnicodeDecodeError are ValueErrors
+        raise ClipFormatError(f"damaged clip: its header is not JSON ({error})") from None
+    if not isinstance(meta, dict) or not {"shape", "origin"} <= meta.keys() <= _HEADER_KEYS:
+        raise ClipFormatError("damaged clip: its header is not an object of shape, origin and blocks")
+    return meta, data[end + 1 :]
+
+
+def _integers(name: str, value, low: int, high: int) -> tuple[int, int, int]:
+    """A header field that must be three integers (JSON integers: not reals, not booleans) in [low, high)."""
+    if not (isinstance(value, list) and len(value) == 3 and all(type(v) is int and low <= v < high for v in value)):
+        raise ClipFormatError(f"damaged clip: its {name} {reprlib.repr(value)} is not three integers in range")
+    return tuple(value)
+
+
+def _shape(value) -> tuple[int, int, int]:
+    """The declared shape, refused past the world's height or MAX_CLIP_CELLS before any cell is read."""
+    shape = _integers("shape", value, 0, MAX_CLIP_CELLS + 1)
+    cells = math.prod(shape)
+    if shape[1] > WORLD_HEIGHT or cells > MAX_CLIP_CELLS:
+        raise ClipFormatError(
+            f"a clip of {' × '.join(map(str, shape))} cells is too large to paste: at most {WORLD_HEIGHT} high "
+            f"and {MAX_CLIP_CELLS:,} cells"
+        )
+    return shape
+
+
+def _cells(body: bytes, size: int) -> bytes:
+    """The clip's `size` cells from its zstd stream, never decompressing more than size + 1 bytes (a frame
+    may declare any size, and an empty clip has no limit at all for `decompress`)."""
+    try:
+        with zstandard.ZstdDecompressor().stream_reader(body) as reader:
+            raw = reader.read(size + 1)
+    except zstandard.ZstdError as error:
+        raise ClipFormatError(f"damaged clip: its cells do not decompress ({error})") from None
+    if len(raw) != size:
+        raise ClipFormatError(f"damaged clip: its cells are {len(raw):,} bytes, not the {size:,} of its shape")
+    return raw
+
+
+def _blocks_of(records) -> dict[int, Block]:
+    """The blocks of a clip's header: an object of id (decimal, 1..255) -> block record."""
+    if not isinstance(records, dict):
+        raise ClipFormatError("damaged clip: its blocks are not an object of id -> block")
     blocks = {}
     for key, record in records.items():
-        i = int(key)
-        if not 0 < i < MAX_BLOCKS:
-            raise ValueError(f"damaged clip: block id {key!r}")
-        blocks[i] = Block.from_record(i, record)
+        if not (len(key) <= 3 and key.isdecimal() and key == str(int(key)) and 0 < int(key) < MAX_BLOCKS):
+            raise ClipFormatError(f"damaged clip: block id {reprlib.repr(key)}")
+        try:
+            blocks[int(key)] = Block.from_record(int(key), record)
+        except ValueError as error:
+            raise ClipFormatError(f"damaged clip: {error}") from None
     return blocks
 
 

@@ -8,10 +8,11 @@ session and the window's Tools menu know of them. It
 imports neither Qt nor wgpu, so scripts and tests use it directly.
 """
 
+from voxedit.session import box_tools, tools  # noqa: F401 - their tools register themselves
 from voxedit.session.preferences import MemoryStore, Preferences
 from voxedit.session.session import EditorSession, SessionEvents
+from voxedit.session.settings import BrushSettings, LightSettings, ToolSettings, ViewSettings
 from voxedit.session.tool_registry import ToolInfo, menu_tools, register_tool, tool_info, tool_names
-from voxedit.session.tools import BrushSettings, LightSettings
 
 __all__ = [
     "BrushSettings",
@@ -21,6 +22,8 @@ __all__ = [
     "Preferences",
     "SessionEvents",
     "ToolInfo",
+    "ToolSettings",
+    "ViewSettings",
     "menu_tools",
     "register_tool",
     "tool_info",

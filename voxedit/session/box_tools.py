@@ -19,9 +19,6 @@ if TYPE_CHECKING:
     from voxedit.edit import Hit
     from voxedit.session.session import EditorSession
 
-SELECTION_MODES = ("new", "add", "subtract")
-SELECTION_SHAPES = ("box", "wand")
-
 
 @register_tool(
     "select",
@@ -59,8 +56,8 @@ class SelectTool(Tool):
         if hit is None:
             return
         self._before = self.session.selection
-        self._mode = "add" if "ctrl" in modifiers else self.session.selection_mode
-        if self.session.selection_shape == "wand":
+        self._mode = "add" if "ctrl" in modifiers else self.session.tools.selection_mode
+        if self.session.tools.selection_shape == "wand":
             if not hit.grid:
                 self._show(select_connected(self.session.world, hit.voxel))
             return
@@ -158,7 +155,7 @@ class PasteTool(Tool):
     def press(self, ray, modifiers=()) -> None:
         self.hover(ray)
         if self.at is not None:
-            self.session.paste(self.clip, self.at, self.session.paste_mode, label=self.label)
+            self.session.paste(self.clip, self.at, self.session.tools.paste_mode, label=self.label)
             self.abort()
 
     def turn(self, k: int = 1) -> None:
@@ -173,7 +170,7 @@ class PasteTool(Tool):
 
     def abort(self) -> None:
         """Put the clip away and go back to the tool from before."""
-        self.session.set_tool(self._return_to)
+        self.session.tools.name = self._return_to
 
     def leave(self) -> None:
         self.clip, self.at = None, None

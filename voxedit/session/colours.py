@@ -12,6 +12,7 @@ entry does).
 from __future__ import annotations
 
 import colorsys
+from dataclasses import replace
 from pathlib import Path
 
 from voxedit import edit
@@ -69,7 +70,7 @@ class ColourActions:
         the block it had); returns its id."""
         session = self.session
         block_id, palette_edit = edit.add_colour(session.world, color, name, emission, opaque=opaque)
-        step = edit.EditGroup([palette_edit, _BrushBlock(session, session.brush.block, block_id)])
+        step = edit.EditGroup([palette_edit, _BrushBlock(session, session.tools.brush.block, block_id)])
         session.history.push(step, f"Add colour {self.palette[block_id].name}")
         session.set_block(block_id)
         return block_id
@@ -86,7 +87,7 @@ class ColourActions:
         place (ValueError without one: `in_use` says whether it is needed)."""
         session, block = self.session, self.palette[key]
         step = edit.EditGroup()
-        if session.brush.block == block.id and replacement is not None:  # undone, the brush takes it up again
+        if session.tools.brush.block == block.id and replacement is not None:  # undone, the brush takes it up again
             step.add(_BrushBlock(session, block.id, self.palette.resolve(replacement)))
             session.set_block(replacement)
         step.add(edit.remove_colour(session.world, key, replacement))
@@ -151,13 +152,13 @@ class ColourActions:
     def _keep_tools_valid(self) -> None:
         """Keep the brush and the light tool on entries the palette has (and, for the light, that glow)."""
         session = self.session
-        if session.brush.block not in self.palette:
+        if session.tools.brush.block not in self.palette:
             session.set_block("stone")
-        light = session.light.block
+        light = session.tools.light.block
         if light is None or light not in self.palette or not self.palette[light].emission:
             emitters = self.emitters()
             if (emitters[0].id if emitters else None) != light:
-                session.set_light(block=emitters[0].id if emitters else None)
+                session.tools.light = replace(session.tools.light, block=emitters[0].id if emitters else None)
 
 
 def _hue_order(block: Block) -> tuple:

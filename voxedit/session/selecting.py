@@ -90,7 +90,7 @@ class SelectionActions:
     # -------------------------------------------------------------- editing
     def fill_selection(self, selection: Selection | None = None, block=None) -> Edit:
         """Every selected cell becomes `block` (the brush's block by default; "air" deletes)."""
-        block = self.brush.block if block is None else block
+        block = self.tools.brush.block if block is None else block
         return self._record(edit.fill_selection(self.world, self._current(selection), block), "Fill selection")
 
     def replace_in_selection(self, selection: Selection | None, old_block, new_block) -> Edit:

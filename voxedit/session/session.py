@@ -29,17 +29,15 @@ from pathlib import Path
 from psygnal import Signal, SignalGroup
 
 from voxedit.camera import Camera
-from voxedit.edit import PASTE_MODES, Clip, History
+from voxedit.edit import Clip, History
 from voxedit.jobs import ColumnStreamer, Executor, MeshScheduler, StoredChunkStreamer, SyncExecutor
-from voxedit.render_settings import RenderSettings
-from voxedit.session.box_tools import SELECTION_MODES, SELECTION_SHAPES
 from voxedit.session.canvas import DEFAULT_SIZE, Canvas
 from voxedit.session.colours import ColourActions
 from voxedit.session.preferences import MESHERS, Preferences
 from voxedit.session.recovery import RECOVERY_KEY, is_offered, read_record, recovery_record, set_aside
 from voxedit.session.selecting import SelectionActions
-from voxedit.session.tool_registry import make_tools, tool_info
-from voxedit.session.tools import BrushSettings, LightSettings
+from voxedit.session.settings import ToolSettings, ViewSettings
+from voxedit.session.tool_registry import make_tools
 from voxedit.storage import (
     SUFFIX,
     StoredChunks,
@@ -62,12 +60,10 @@ _CAMERA_KEYS = ("x", "y", "z", "yaw", "pitch")
 
 
 class SessionEvents(SignalGroup):
+    """What happens to the session as a whole; its settings emit their own (`session.tools.events`,
+    `session.view.events`)."""
+
     world_replaced = Signal(object)  # the new World
-    camera_changed = Signal(object)  # Camera
-    render_changed = Signal(object)  # RenderSettings
-    tool_changed = Signal(str)
-    brush_changed = Signal(object)  # BrushSettings
-    light_changed = Signal(object)  # LightSettings
     preferences_changed = Signal(object)  # Preferences
     document_changed = Signal()  # the path, or whether there are unsaved changes
     meshes_ready = Signal(object)  # list of (key, PackedMesh, origin or None, cell scale)
@@ -78,7 +74,6 @@ class SessionEvents(SignalGroup):
     selection_changed = Signal(object)  # Selection or None
     clipboard_changed = Signal(object)  # Clip or None
     paste_preview_changed = Signal(object, object)  # the clip and where it would land, or None, None
-    camera_mode_changed = Signal(str)  # fly or orbit
     canvas_changed = Signal(object)  # Canvas or None
     palette_changed = Signal(object)  # the PaletteChange, or None when only the order shown changed
 
@@ -109,22 +104,20 @@ class EditorSession(SelectionActions):
         self.streaming = stream
         self.stream_jobs = stream_jobs
         self.data_dir = Path(data_dir) if data_dir is not None else default_data_dir()
-        self.render = RenderSettings()
+        #: how the world is looked at: camera, camera mode, render settings, flying speed, frozen culling
+        self.view = ViewSettings()
+        #: what the tools do: the active tool, brush, light, selection mode and shape, paste replaces
+        self.tools = ToolSettings()
+        self.tools.events.name.connect(self._on_tool_chosen)
         self.render_distance = 8
         self.look_sensitivity = Preferences.mouse_sensitivity
         self.invert_y = Preferences.invert_y
         self.mesh_method = "greedy"
         self.mesher = "cpu"  # or "gpu": renderers that can mesh chunks on the GPU do (culled quads)
-        self.brush = BrushSettings()
-        self.light = LightSettings()
-        self.tool_name = "brush"
-        self.tools = make_tools(self)
+        #: one of each registered tool, by name (see `voxedit.session.tool_registry`)
+        self.toolbox = make_tools(self)
         self.selection = None
         self.clipboard = None
-        self.selection_mode = "new"  # what a drawn selection does to the current one: new, add, subtract
-        self.selection_shape = "box"  # or "wand"
-        self.paste_mode = "merge"  # how the window pastes: the clip's air leaves the world alone, or "replace"
-        self.camera_mode = "fly"
         self.horizontal_flight = Preferences.horizontal_flight
         self.canvas: Canvas | None = None
         self.scheduler: MeshScheduler | None = None
@@ -136,7 +129,6 @@ class EditorSession(SelectionActions):
         self._renderers: list = []
         self._followed: World | None = None  # the world whose changes the session and its document hear
         self._lock: WorldLock | None = None  # the lock on the document's file, held while it is open here
-        self.camera = Camera()
         #: the palette's commands and the dock's order of it
         self.colours = ColourActions(self, Preferences.palette_sort)
         world = World(generator=TerrainGenerator(seed=DEFAULT_SEED)) if world is None else world
@@ -176,15 +168,14 @@ class EditorSession(SelectionActions):
         self.history.clear(world)
         self.selection = None
         self.canvas = Canvas.from_metadata(self.document.metadata.get("canvas"))
-        self.camera = replace(self._start_camera(world, camera), fov=self.camera.fov)
-        self.start_view = self.camera
+        self.view.camera = replace(self._start_camera(world, camera), fov=self.view.camera.fov)
+        self.start_view = self.view.camera
         self.events.world_replaced.emit(world)
         if self._renderers:
             self._start_meshing()
         if self.streaming and world.generator is not None:
             self._start_streaming()
         self._update_fog()
-        self.events.camera_changed.emit(self.camera)
         self.events.selection_changed.emit(None)
         self.events.canvas_changed.emit(self.canvas)
         self.events.palette_changed.emit(None)
@@ -270,7 +261,7 @@ class EditorSession(SelectionActions):
             self.stored_streamer = StoredChunkStreamer(
                 self.world, self.scheduler, self.render_distance, on_drop=self.events.meshes_removed.emit
             )
-            self.stored_streamer.update(self.camera.x, self.camera.z, limit=None)
+            self.stored_streamer.update(self.view.camera.x, self.view.camera.z, limit=None)
         else:
             self.scheduler.request(self.world.chunk_keys())
 
@@ -337,10 +328,11 @@ class EditorSession(SelectionActions):
         """Bring in the terrain (or a file's stored chunks) around the camera and keep the world within its
         memory budget (call a few times a second)."""
         if self.streamer is not None:
-            yaw = math.radians(self.camera.yaw)
-            self.streamer.update(self.camera.x, self.camera.z, (math.sin(yaw), -math.cos(yaw)))
+            camera = self.view.camera
+            yaw = math.radians(camera.yaw)
+            self.streamer.update(camera.x, camera.z, (math.sin(yaw), -math.cos(yaw)))
         if self.stored_streamer is not None:
-            self.stored_streamer.update(self.camera.x, self.camera.z)
+            self.stored_streamer.update(self.view.camera.x, self.view.camera.z)
         if self.world.source is not None:
             self.world.evict(self.memory_budget, keep=self.document.unsaved)
 
@@ -356,24 +348,12 @@ class EditorSession(SelectionActions):
 
     def _update_fog(self) -> None:
         far = self.streamer.lod_distance if self.streamer is not None else self.render_distance
-        self.set_render(fog_chunks=float(far))
+        self.view.render = replace(self.view.render, fog_chunks=float(far))
 
     # ----------------------------------------------------------- view state
-    def set_camera(self, camera: Camera) -> None:
-        self.camera = camera
-        self.events.camera_changed.emit(camera)
-
-    def set_camera_mode(self, mode: str) -> None:
-        """ "fly" (keys move the camera, right-drag looks around) or "orbit" (right-drag turns the view about
-        what is under the cursor, middle-drag pans, the wheel zooms)."""
-        if mode not in ("fly", "orbit"):
-            raise ValueError(f"unknown camera mode {mode!r}; use fly or orbit")
-        self.camera_mode = mode
-        self.events.camera_mode_changed.emit(mode)
-
     def home(self) -> None:
         """Back to the view the world opened with."""
-        self.set_camera(replace(self.start_view, fov=self.camera.fov))
+        self.view.camera = replace(self.start_view, fov=self.view.camera.fov)
 
     def frame(self, box=None) -> None:
         """Show the whole of `box` (lo, hi) (by default the selection), keeping the view's angles."""
@@ -381,7 +361,7 @@ class EditorSession(SelectionActions):
             if self.selection is None:
                 return
             box = (self.selection.box.lo, self.selection.box.hi)
-        self.set_camera(self.camera.framing(*box))
+        self.view.camera = self.view.camera.framing(*box)
 
     def set_canvas(self, canvas: Canvas | None) -> None:
         """The canvas of an empty world (None: none); it is saved with the world."""
@@ -396,53 +376,22 @@ class EditorSession(SelectionActions):
         """Replace the world with an empty one on a canvas of `size` with its ground grid at `ground`, seen in
         orbit mode, as a new model in MagicaVoxel or Goxel."""
         canvas = Canvas.sized(size, ground)
-        view = Camera(yaw=35.0, pitch=-30.0, fov=self.camera.fov).framing(canvas.lo, canvas.hi)
+        view = Camera(yaw=35.0, pitch=-30.0, fov=self.view.camera.fov).framing(canvas.lo, canvas.hi)
         self.replace_world(World(), view, WorldDocument(metadata={"canvas": canvas.as_metadata()}))
-        self.set_camera_mode("orbit")
-
-    def set_render(self, **changes) -> None:
-        """Change render settings (the View toggles, the fog) by field name."""
-        settings = replace(self.render, **changes)
-        if settings != self.render:
-            self.render = settings
-            self.events.render_changed.emit(settings)
-
-    def set_preview(self, preview: tuple | None) -> None:
-        """The tool's preview: (x, y, z, radius, shape name) of what a click would act on, or None."""
-        self.set_render(preview=preview)
+        self.view.camera_mode = "orbit"
 
     # ---------------------------------------------------------------- tools
     @property
     def tool(self):
         """The active tool (what the left button does)."""
-        return self.tools[self.tool_name]
+        return self.toolbox[self.tools.name]
 
-    def set_tool(self, name: str) -> None:
-        tool_info(name)  # ValueError for a name no tool is registered under
-        if name != self.tool_name:
-            self.tool.leave()
-            if name == "eyedropper":  # it hands back to this tool (the paste preview's clip is gone by now)
-                self.tools[name].returning = self.tool_name if self.tool_name != "paste" else "brush"
-        self.tool_name = name
-        self.set_preview(None)
-        self.events.tool_changed.emit(name)
-
-    def cycle_brush_mode(self) -> None:
-        """Add, then remove, then paint, then add again (Tab)."""
-        modes = ("add", "remove", "paint")
-        self.set_brush(mode=modes[(modes.index(self.brush.mode) + 1) % len(modes)])
-
-    def set_selection_mode(self, mode: str) -> None:
-        """What a drawn selection does to the current one: "new", "add" or "subtract"."""
-        if mode not in SELECTION_MODES:
-            raise ValueError(f"unknown selection mode {mode!r}; use one of {SELECTION_MODES}")
-        self.selection_mode = mode
-
-    def set_selection_shape(self, shape: str) -> None:
-        """How the selection tool selects: a drawn "box", or the "wand" (a connected body)."""
-        if shape not in SELECTION_SHAPES:
-            raise ValueError(f"unknown selection shape {shape!r}; use one of {SELECTION_SHAPES}")
-        self.selection_shape = shape
+    def _on_tool_chosen(self, name: str, old: str) -> None:
+        """Another tool takes over: the old one finishes or drops what it was doing, and its preview goes."""
+        self.toolbox[old].leave()
+        if name == "eyedropper":  # it hands back to this tool (the paste preview's clip is gone by now)
+            self.toolbox[name].returning = old if old != "paste" else "brush"
+        self.view.render = replace(self.view.render, preview=None)
 
     def start_paste(self, clip: Clip | None = None, label: str = "Paste") -> None:
         """Show `clip` (the clipboard by default) where a click would paste it: the paste tool. `label` names
@@ -450,33 +399,13 @@ class EditorSession(SelectionActions):
         clip = clip or self.clipboard
         if clip is None:
             raise ValueError("the clipboard is empty")
-        returning = self.tool_name if self.tool_name != "paste" else "brush"
-        self.tools["paste"].begin(clip, returning, label)
-        self.set_tool("paste")
-
-    def set_paste_mode(self, mode: str) -> None:
-        """How the paste tool pastes: "merge" (the clip's air leaves the world alone) or "replace"."""
-        if mode not in PASTE_MODES:
-            raise ValueError(f"unknown paste mode {mode!r}; use one of {PASTE_MODES}")
-        self.paste_mode = mode
-
-    def set_brush(self, **changes) -> None:
-        """Change the brush's shape, mode, radius, block or mirror planes (ValueError for bad ones)."""
-        if "block" in changes:
-            changes["block"] = self.world.palette.resolve(changes["block"])
-        settings = replace(self.brush, **changes)
-        settings.brush()  # the Brush checks shape, mode, radius and block
-        self.brush = settings
-        self.events.brush_changed.emit(settings)
+        returning = self.tools.name if self.tools.name != "paste" else "brush"
+        self.toolbox["paste"].begin(clip, returning, label)
+        self.tools.name = "paste"
 
     def set_block(self, block: int | str) -> None:
-        """The block that brushes and the fill put down."""
-        self.set_brush(block=block)
-
-    def set_light(self, **changes) -> None:
-        """Change the light tool's block or mode (place, remove)."""
-        self.light = replace(self.light, **changes)
-        self.events.light_changed.emit(self.light)
+        """The block that brushes and the fill put down: an id or a name of the world's palette."""
+        self.tools.brush = replace(self.tools.brush, block=self.world.palette.resolve(block))
 
     # -------------------------------------------------------------- editing
     def apply(self, tool, at):
@@ -550,8 +479,8 @@ class EditorSession(SelectionActions):
 
     def _store_view(self) -> None:
         """Put the camera and render settings into the document's metadata, to be saved with it."""
-        self.document.metadata["camera"] = {k: getattr(self.camera, k) for k in _CAMERA_KEYS}
-        self.document.metadata["render"] = {k: v for k, v in asdict(self.render).items() if k != "preview"}
+        self.document.metadata["camera"] = {k: getattr(self.view.camera, k) for k in _CAMERA_KEYS}
+        self.document.metadata["render"] = {k: v for k, v in asdict(self.view.render).items() if k != "preview"}
 
     def recovery_path(self) -> Path:
         """Where the autosave of this world goes: beside its file, or in the app-data folder while untitled."""
@@ -629,11 +558,19 @@ class EditorSession(SelectionActions):
         self.look_sensitivity, self.invert_y = prefs.mouse_sensitivity, prefs.invert_y
         self.horizontal_flight = prefs.horizontal_flight
         self.colours.sort = prefs.palette_sort
-        self.set_camera(replace(self.camera, fov=prefs.fov))
-        self.set_render(
-            ao=prefs.ao, overlay=prefs.overlay, wireframe=prefs.wireframe, chunk_borders=prefs.chunk_borders
+        view, tools = self.view, self.tools
+        view.camera = replace(view.camera, fov=prefs.fov)
+        view.render = replace(
+            view.render,
+            ao=prefs.ao,
+            overlay=prefs.overlay,
+            wireframe=prefs.wireframe,
+            chunk_borders=prefs.chunk_borders,
         )
-        self.set_brush(shape=prefs.brush_shape, mode=prefs.brush_mode, radius=prefs.brush_radius, block=prefs.block)
+        block = self.world.palette.resolve(prefs.block)
+        tools.brush = replace(
+            tools.brush, shape=prefs.brush_shape, mode=prefs.brush_mode, radius=prefs.brush_radius, block=block
+        )
         self.history.set_budget(prefs.history_budget_mib * 2**20)
         self.memory_budget = prefs.memory_budget_mib * 2**20
         self.set_render_distance(prefs.render_distance)
@@ -648,16 +585,16 @@ class EditorSession(SelectionActions):
             "render_distance": self.render_distance,
             "mouse_sensitivity": self.look_sensitivity,
             "invert_y": self.invert_y,
-            "fov": self.camera.fov,
-            "brush_shape": self.brush.shape,
-            "brush_mode": self.brush.mode,
-            "brush_radius": self.brush.radius,
-            "block": self.world.palette[self.brush.block].name,
+            "fov": self.view.camera.fov,
+            "brush_shape": self.tools.brush.shape,
+            "brush_mode": self.tools.brush.mode,
+            "brush_radius": self.tools.brush.radius,
+            "block": self.world.palette[self.tools.brush.block].name,
             "history_budget_mib": self.history.budget // 2**20,
             "horizontal_flight": self.horizontal_flight,
             "memory_budget_mib": self.memory_budget // 2**20,
             "palette_sort": self.colours.sort,
             "mesher": self.mesher,
-            **{k: v for k, v in asdict(self.render).items() if k in known},
+            **{k: v for k, v in asdict(self.view.render).items() if k in known},
         }
         return Preferences(**values)

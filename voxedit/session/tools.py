@@ -10,14 +10,14 @@ session's history collects a stroke's dabs into one step.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from voxedit.blocks import block_id
 from voxedit.edit import Brush, Fill, Hit, pick
 from voxedit.edit.fill import FILL_LIMIT, FILL_REACH
+from voxedit.session.settings import BrushSettings
 from voxedit.session.tool_registry import register_tool
 
 if TYPE_CHECKING:
@@ -26,34 +26,6 @@ if TYPE_CHECKING:
 PICK_DISTANCE = 400.0
 #: how the preview shows what a click would do: add, remove, and the rest (paint takes the block's colour)
 PREVIEW_TINTS = {"add": (0.35, 0.95, 0.45), "remove": (1.0, 0.3, 0.25), "other": (1.0, 1.0, 0.85)}
-
-
-@dataclass(frozen=True)
-class BrushSettings:
-    shape: str = "sphere"
-    radius: int = 2
-    mode: str = "add"
-    block: int = block_id("stone")
-    mirror_x: int | None = None  # mirror across the plane x = value + 0.5 (a voxel's centre)
-    mirror_z: int | None = None
-
-    def brush(self) -> Brush:
-        return Brush(self.shape, self.radius, self.mode, None if self.mode == "remove" else self.block)
-
-    def mirrored(self, centre) -> list[tuple[int, int, int]]:
-        """The centre and its mirror images across the enabled mirror planes."""
-        centres = {tuple(centre)}
-        if self.mirror_x is not None:
-            centres |= {(2 * self.mirror_x - x, y, z) for x, y, z in centres}
-        if self.mirror_z is not None:
-            centres |= {(x, y, 2 * self.mirror_z - z) for x, y, z in centres}
-        return sorted(centres)
-
-
-@dataclass(frozen=True)
-class LightSettings:
-    block: int | None = block_id("torch")  # None: no entry of the palette gives off light
-    mode: str = "place"  # or "remove"
 
 
 class Tool:
@@ -139,7 +111,10 @@ class StrokeTool(Tool):
     def hover(self, ray) -> None:
         """Tint the one voxel a click would act on."""
         hit = self._hit(ray)
-        self.session.set_preview(None if hit is None else (*self.target(hit), 0, "cube", PREVIEW_TINTS["other"]))
+        self.session.view.render = replace(
+            self.session.view.render,
+            preview=None if hit is None else (*self.target(hit), 0, "cube", PREVIEW_TINTS["other"]),
+        )
 
     def target(self, hit: Hit): ...
     def dab(self, hit: Hit, target) -> None: ...
@@ -163,7 +138,7 @@ class BrushTool(StrokeTool):
 
     @property
     def settings(self) -> BrushSettings:
-        return self.session.brush
+        return self.session.tools.brush
 
     def target(self, hit: Hit):
         return hit.outside if self.settings.mode == "add" else hit.voxel
@@ -192,7 +167,7 @@ class BrushTool(StrokeTool):
         preview = None
         if hit is not None:
             preview = (*self.target(hit), self.settings.radius, self.settings.shape, self.tint())
-        self.session.set_preview(preview)
+        self.session.view.render = replace(self.session.view.render, preview=preview)
 
     def tint(self) -> tuple[float, float, float]:
         """The preview's colour by mode: paint shows the block's own colour."""
@@ -212,18 +187,18 @@ class LightTool(StrokeTool):
     """Places or removes light-emitting blocks (torches, glowstone, lava), one per click."""
 
     def target(self, hit: Hit):
-        return hit.outside if self.session.light.mode == "place" else hit.voxel
+        return hit.outside if self.session.tools.light.mode == "place" else hit.voxel
 
     def spacing(self) -> float:
         return math.inf  # one light per press
 
     def dab(self, hit: Hit, target) -> None:
         world = self.session.world
-        if self.session.light.mode == "place":
-            if self.session.light.block is None:
+        if self.session.tools.light.mode == "place":
+            if self.session.tools.light.block is None:
                 self.session.events.message.emit("No colour of the palette gives off light: give one a light level")
                 return
-            brush = Brush("cube", 0, "add", self.session.light.block)
+            brush = Brush("cube", 0, "add", self.session.tools.light.block)
         elif world.palette.emission[world.get_voxel(*target)] > 0:
             brush = Brush("cube", 0, "remove")
         else:
@@ -231,7 +206,7 @@ class LightTool(StrokeTool):
         self.session.history.add(brush.apply(world, target))
 
     def describe(self) -> str:
-        return "Place light" if self.session.light.mode == "place" else "Remove light"
+        return "Place light" if self.session.tools.light.mode == "place" else "Remove light"
 
 
 @register_tool("fill", "&Fill", "G", "Fill: click a voxel to give its connected body the chosen block", order=20)
@@ -247,8 +222,8 @@ class FillTool(StrokeTool):
     def dab(self, hit: Hit, target) -> None:
         if hit.grid:  # the ground grid of an empty canvas: nothing to fill
             return
-        fill = Fill(self.session.brush.block)
-        results = [fill.apply(self.session.world, centre) for centre in self.session.brush.mirrored(target)]
+        fill = Fill(self.session.tools.brush.block)
+        results = [fill.apply(self.session.world, centre) for centre in self.session.tools.brush.mirrored(target)]
         for result in results:
             self.session.history.add(result.edit)
         filled = f"Filled {sum(r.edit.changed for r in results):,} voxels"
@@ -271,14 +246,18 @@ class EyedropperTool(Tool):
 
     def press(self, ray, modifiers=()) -> None:
         if self.session.colours.pick(ray) is not None:
-            self.session.set_tool(self.returning)
+            self.session.tools.name = self.returning
 
     def hover(self, ray) -> None:
         hit = aim(self.session, ray)
         if hit is None or hit.grid:
-            self.session.set_preview(None)  # nothing to take: the sky, or an empty canvas's ground grid
+            self.session.view.render = replace(
+                self.session.view.render, preview=None
+            )  # nothing to take: the sky, or an empty canvas's ground grid
             return
-        self.session.set_preview((*hit.voxel, 0, "cube", PREVIEW_TINTS["other"]))
+        self.session.view.render = replace(
+            self.session.view.render, preview=(*hit.voxel, 0, "cube", PREVIEW_TINTS["other"])
+        )
 
 
 def cell_on_plane(ray, axis: int, layer: int, plane: float) -> tuple[int, int, int] | None:

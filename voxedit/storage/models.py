@@ -14,12 +14,13 @@ emissive or see-through entry, which these rules read back unchanged.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from voxedit.blocks import MAX_LIGHT, Palette
-from voxedit.storage.vox import MAX_CELLS, MAX_SIDE, VoxModel
+from voxedit.storage.vox import MAX_CELLS, MAX_SIDE, VoxFormatError, VoxModel
 from voxedit.world import World
 
 COLOUR_MODES = ("exact", "nearest")
@@ -118,18 +119,23 @@ def nearest_blocks(palette: np.ndarray, world_palette: Palette | None = None) ->
 
 def merge_indices(models: list[VoxModel]) -> tuple[tuple[int, int, int], np.ndarray]:
     """All models in one array of palette indices at their scene positions: (position of [0, 0, 0],
-    indices). A model placed later covers an earlier one where both have a voxel."""
+    indices). A model placed later covers an earlier one where both have a voxel. The box around a scene
+    may be far larger than what it holds (two voxels far apart), so VoxFormatError past MAX_CELLS cells;
+    an import places a scene without this box (`voxedit.storage.vox_import`)."""
     if not models:
         return (0, 0, 0), np.zeros((0, 0, 0), np.uint8)
-    lo = np.min([m.position for m in models], axis=0)
-    hi = np.max([np.add(m.position, m.voxels.shape) for m in models], axis=0)
-    indices = np.zeros(tuple(int(v) for v in hi - lo), np.uint8)
+    lo = [min(m.position[a] for m in models) for a in range(3)]
+    hi = [max(m.position[a] + m.voxels.shape[a] for m in models) for a in range(3)]
+    shape = tuple(b - a for a, b in zip(lo, hi))
+    if math.prod(shape) > MAX_CELLS:
+        raise VoxFormatError(f"the scene's box {shape} holds more than {MAX_CELLS:,} cells, past what is merged")
+    indices = np.zeros(shape, np.uint8)
     for model in models:
         at = tuple(slice(p - low, p - low + s) for p, low, s in zip(model.position, lo, model.voxels.shape))
         target = indices[at]
         filled = model.voxels != 0
         target[filled] = model.voxels[filled]
-    return tuple(int(v) for v in lo), indices
+    return tuple(lo), indices
 
 
 def merge_models(models: list[VoxModel]) -> tuple[tuple[int, int, int], np.ndarray]:

@@ -26,13 +26,21 @@ so a node that contains itself, directly or through others, is refused
 instead of walked forever, as is a path more than MAX_DEPTH nodes long.
 
 A small file can still ask for a lot: a group of 200 children that all lead
-to one 256³ model is about 1 KB and 3.4 billion cells. So before any model is
-made, the reader adds up what the file asks for and refuses (VoxFormatError)
-past MAX_CELLS (2^28, 256 MiB as uint8) cells in any of: the models' SIZE
-chunks together, the placed instances' boxes together, and the box around
-the whole scene (what an import into a world allocates). The walk itself
-stops after MAX_NODES_WALKED node visits, since nodes shared by many groups
-are visited once per path.
+to one 256³ model is about 1 KB and 3.4 billion cells. So the reader costs
+what the file holds, not what it declares. A model is kept as the voxels it
+lists (`VoxPart`: cells and palette indices), each distinct model and
+rotation is turned once and shared by all its instances, and before any
+part is made the reader refuses (VoxFormatError) a file past any of:
+MAX_CELLS (2^28) cells in its models' SIZE chunks together or in its placed
+instances' boxes together; MAX_VOXELS (2^20) voxels in its models together
+or placed by its instances together (a Teardown model's are counted as it
+is inflated, one model at a time); MAX_INSTANCES (2^14) placed instances.
+The box around the whole scene is not bounded: two voxels far apart are two
+voxels (`read_vox_scene`; an import writes them chunk by chunk, see
+`voxedit.storage.vox_import`), and only `read_vox`, which gives each part
+as a box of cells, makes boxes: one per part, MAX_CELLS cells at most in
+all. The walk itself stops after MAX_NODES_WALKED node visits, since nodes
+shared by many groups are visited once per path.
 
 The .vox reader is written here rather than taken from PyPI: the format is
 small and stable, and the packages there either lack the scene graph or
@@ -45,15 +53,20 @@ import reprlib
 import struct
 import zlib
 from dataclasses import dataclass, field
+from functools import cache
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
 MAX_SIDE = 256
 VERSION = 150
 MAX_DEPTH = 64  # nodes on one path from a root of the scene graph
-MAX_CELLS = 2**28  # cells of all models, of all placed instances, and of the scene's box (see above)
+MAX_CELLS = 2**28  # cells of all models' SIZE chunks, and of all placed instances' boxes (see above)
+MAX_VOXELS = 2**20  # voxels all models hold, and voxels all placed instances place
+MAX_INSTANCES = 2**14  # models placed (shape instances of a scene graph, or models of a file without one)
 MAX_NODES_WALKED = 2**18
+_IDENTITY = ((0, 1, 2), (1, 1, 1))  # a rotation as (column, sign) of each row's one non-zero entry
 
 # MagicaVoxel's default palette, used when a file has no RGBA chunk: 0xAABBGGRR per index
 _DEFAULT_PALETTE_WORDS = """
@@ -125,10 +138,59 @@ class VoxModel(tuple):
         return self[1]
 
 
+@dataclass(frozen=True, eq=False)
+class VoxPart:
+    """A model turned into place, as the voxels it holds: `coords` (3, n) int16, the x, y and z (ours, y up)
+    of each voxel's cell within a box of `shape`, each cell once, and `values` (n,) uint8 their palette
+    indices (never 0).
+
+    Kept as voxels rather than a box of cells, so a part costs what its file lists."""
+
+    shape: tuple[int, int, int]
+    coords: np.ndarray
+    values: np.ndarray
+
+    def dense(self) -> np.ndarray:
+        """The part as a box of palette indices, 0 where it has no voxel."""
+        voxels = np.zeros(self.shape, np.uint8)
+        voxels[tuple(self.coords)] = self.values
+        return voxels
+
+
+class VoxInstance(NamedTuple):
+    """One placed model: the index of its part and the cell (ours, y up) of the part's [0, 0, 0]."""
+
+    part: int
+    position: tuple[int, int, int]
+    name: str = ""
+    layer: int = -1
+
+
+@dataclass(frozen=True, eq=False)
+class VoxScene:
+    """What a .vox file shows: its parts, the instances that place them (in file order: a later one covers
+    an earlier one where both have a voxel), its (256, 4) RGBA palette and its materials."""
+
+    parts: list[VoxPart]
+    instances: list[VoxInstance]
+    palette: np.ndarray
+    materials: dict
+
+
+@dataclass
+class _Model:
+    """A model as its file lists it: voxel cells (3, n) uint8, the x, y and z of the file (z up) of each
+    voxel, each cell once, and their palette indices (never 0)."""
+
+    coords: np.ndarray
+    values: np.ndarray
+
+
 @dataclass
 class _Scene:
     sizes: list = field(default_factory=list)
-    models: list = field(default_factory=list)  # file-order arrays indexed [x, y, z] of the file (z up)
+    models: list = field(default_factory=list)  # _Model of each SIZE chunk, in file order
+    voxels: int = 0  # voxels the models hold so far (declared, for XYZI)
     palette: np.ndarray | None = None
     nodes: dict = field(default_factory=dict)  # node id -> ("T"|"G"|"S", data)
     hidden_layers: set = field(default_factory=set)
@@ -136,7 +198,34 @@ class _Scene:
 
 
 def read_vox(path) -> list[VoxModel]:
-    """Every model of a .vox file, placed by its scene graph when it has one."""
+    """Every model of a .vox file, placed by its scene graph when it has one. The instances of one part
+    share one read-only box of cells."""
+    scene = read_vox_scene(path)
+    boxes: dict[int, np.ndarray] = {}
+    models = []
+    for part, position, name, layer in scene.instances:
+        if part not in boxes:
+            boxes[part] = scene.parts[part].dense()
+            boxes[part].flags.writeable = False
+        models.append(VoxModel(boxes[part], scene.palette, position, name, layer, scene.materials))
+    return models
+
+
+def read_vox_scene(path) -> VoxScene:
+    """The parts and placed instances of a .vox file (its scene graph applied), within the bounds above."""
+    scene = _read_chunks(path)
+    palette = scene.palette if scene.palette is not None else default_palette()
+    if scene.nodes:
+        parts, instances = _placed_parts(scene, str(path))
+    else:
+        _check_instances(len(scene.models), str(path))
+        parts = [_turn(model, size, _IDENTITY) for model, size in zip(scene.models, scene.sizes)]
+        instances = [VoxInstance(i, (0, 0, 0)) for i in range(len(parts))]
+    return VoxScene(parts, instances, palette, scene.materials)
+
+
+def _read_chunks(path) -> _Scene:
+    """The chunks of a .vox file that the reader knows, read into a scene (its models, nodes, palette)."""
     data = Path(path).read_bytes()
     if len(data) < 8 or data[:4] != b"VOX ":
         raise VoxFormatError(f"{path} is not a MagicaVoxel file (no 'VOX ' header)")
@@ -157,10 +246,7 @@ def read_vox(path) -> list[VoxModel]:
         _CHUNK_READERS[cid](scene, _Reader(data, *content, name))
     if len(scene.sizes) != len(scene.models):
         raise VoxFormatError(f"{path}: {len(scene.sizes)} SIZE chunks but {len(scene.models)} XYZI or TDCZ chunks")
-    palette = scene.palette if scene.palette is not None else default_palette()
-    if not scene.nodes:
-        return [VoxModel(_y_up(m), palette, materials=scene.materials) for m in scene.models]
-    return _placed_models(scene, palette, str(path))
+    return scene
 
 
 class _Reader:
@@ -229,14 +315,27 @@ def _read_size(scene: _Scene, r: _Reader) -> None:
 
 
 def _read_xyzi(scene: _Scene, r: _Reader) -> None:
+    """A model's voxel records (x, y, z, index): those inside its size, the last record of a cell winning,
+    as when they are written into the box in order (index 0 empties a cell)."""
     _expect_model(scene, r)
     count = r.int32()
+    _count_voxels(scene, count, r.name)
     xyzi = np.frombuffer(r.take(4 * count), np.uint8).reshape(count, 4)
     size = scene.sizes[-1]
-    model = np.zeros(size, np.uint8)
-    inside = (xyzi[:, 0] < size[0]) & (xyzi[:, 1] < size[1]) & (xyzi[:, 2] < size[2])
-    model[xyzi[inside, 0], xyzi[inside, 1], xyzi[inside, 2]] = xyzi[inside, 3]
-    scene.models.append(model)
+    xyzi = xyzi[(xyzi[:, 0] < size[0]) & (xyzi[:, 1] < size[1]) & (xyzi[:, 2] < size[2])]
+    cells = np.ravel_multi_index(tuple(xyzi[:, :3].T), size)
+    cells, last = np.unique(cells[::-1], return_index=True)
+    values = xyzi[::-1][last, 3]
+    filled = values != 0
+    coords = np.array(np.unravel_index(cells[filled], size), np.uint8).reshape(3, -1)
+    scene.models.append(_Model(coords, values[filled]))
+
+
+def _count_voxels(scene: _Scene, count: int, where: str) -> None:
+    """Add a model's voxels to the file's, refusing the file past MAX_VOXELS before they are read."""
+    scene.voxels += count
+    if scene.voxels > MAX_VOXELS:
+        raise VoxFormatError(f"{where}: the models hold more than {MAX_VOXELS:,} voxels, past what is read")
 
 
 def _read_tdcz(scene: _Scene, r: _Reader) -> None:
@@ -252,7 +351,13 @@ def _read_tdcz(scene: _Scene, r: _Reader) -> None:
         raise VoxFormatError(f"{r.name}: {error}") from error
     if len(cells) != volume:
         raise VoxFormatError(f"{r.name}: its stream holds {len(cells)} of the model's {volume} cells")
-    scene.models.append(np.frombuffer(cells, np.uint8).reshape(size[::-1]).transpose(2, 1, 0).copy())
+    stream = np.frombuffer(cells, np.uint8)
+    _count_voxels(scene, int(np.count_nonzero(stream)), r.name)
+    filled = np.flatnonzero(stream)  # in stream order: x fastest
+    coords = np.empty((3, len(filled)), np.uint8)
+    rest, coords[0] = np.divmod(filled, size[0])
+    coords[2], coords[1] = np.divmod(rest, size[1])
+    scene.models.append(_Model(coords, stream[filled]))
 
 
 def _expect_model(scene: _Scene, r: _Reader) -> None:
@@ -325,8 +430,9 @@ _CHUNK_READERS = {
 }
 
 
-def _rotation(text: str, where: str) -> np.ndarray:
-    """The `_r` of a frame, a ROTATION byte, as a 3x3 matrix (rows: index of the non-zero entry and its sign).
+def _rotation(text: str, where: str) -> tuple[tuple[int, ...], tuple[int, ...]]:
+    """The `_r` of a frame, a ROTATION byte, as a signed permutation: for each row of its 3x3 matrix, the
+    column of the row's one non-zero entry and that entry's sign.
 
     Bits 0-1 and 2-3 name the axes of the first two rows and the third row
     takes the one left, so only 6 x 8 of the 128 values are rotations: two
@@ -339,97 +445,161 @@ def _rotation(text: str, where: str) -> np.ndarray:
     first, second = bits & 3, (bits >> 2) & 3
     if not 0 <= bits < 128 or first == 3 or second == 3 or first == second:
         raise VoxFormatError(f"{where}: rotation {reprlib.repr(text)} is not a rotation")
-    matrix = np.zeros((3, 3), int)
-    for row, (column, sign_bit) in enumerate(((first, 4), (second, 5), (3 - first - second, 6))):
-        matrix[row, column] = -1 if bits >> sign_bit & 1 else 1
-    return matrix
+    signs = tuple(-1 if bits >> sign_bit & 1 else 1 for sign_bit in (4, 5, 6))
+    return (first, second, 3 - first - second), signs
 
 
-def _placed_models(scene: _Scene, palette: np.ndarray, where: str) -> list[VoxModel]:
-    """Every visible shape instance, rotated and moved into place, once the file's asks are within bounds."""
-    instances = _instances(scene, where)
-    boxes = [_box(scene.sizes[model], translation, rotation) for model, translation, rotation, *_ in instances]
-    cells = sum(int(np.prod(extent)) for _, extent in boxes)
+def _placed_parts(scene: _Scene, where: str) -> tuple[list[VoxPart], list[VoxInstance]]:
+    """The parts (each distinct model and rotation, turned once) and the visible shape instances placing
+    them, once the file's asks are within bounds."""
+    found = _instances(scene, where)
+    sizes = [int(np.prod(size)) for size in scene.sizes]
+    cells = sum(sizes[model] for model, *_ in found)
     if cells > MAX_CELLS:
         raise VoxFormatError(f"{where}: the scene places {cells} cells, past the {MAX_CELLS} that are read")
-    if boxes:
-        lo = np.min([lo for lo, _ in boxes], axis=0)
-        hi = np.max([lo + extent for lo, extent in boxes], axis=0)
-        if int(np.prod(hi - lo)) > MAX_CELLS:
-            raise VoxFormatError(f"{where}: the scene spans {tuple(hi - lo)} cells, past the {MAX_CELLS} that are read")
-    return [
-        _place(scene.models[model], lo, rotation, palette, name, layer, scene.materials)
-        for (model, _, rotation, name, layer), (lo, _) in zip(instances, boxes)
-    ]
+    voxels = sum(len(scene.models[model].values) for model, *_ in found)
+    if voxels > MAX_VOXELS:
+        raise VoxFormatError(f"{where}: the scene places {voxels:,} voxels, past the {MAX_VOXELS:,} that are read")
+    parts: list[VoxPart] = []
+    anchors: dict = {}  # (model, rotation) -> (its part, the offsets of its corner from the translation)
+    instances = []
+    for model, (tx, ty, tz), rotation, name, layer in found:
+        anchor = anchors.get((model, rotation))
+        if anchor is None:
+            anchor = anchors[model, rotation] = (len(parts), _anchor(scene.sizes[model], rotation))
+            parts.append(_turn(scene.models[model], scene.sizes[model], rotation))
+        part, (dx, dz, dy) = anchor
+        instances.append(VoxInstance(part, (tx + dx, tz + dz, dy - ty), name, layer))
+    return parts, instances
+
+
+def _check_instances(count: int, where: str) -> None:
+    if count > MAX_INSTANCES:
+        raise VoxFormatError(f"{where}: the file places more than {MAX_INSTANCES:,} models, past what is read")
 
 
 def _instances(scene: _Scene, where: str) -> list:
     """(model, translation, rotation, name, layer) of each visible shape instance, from the roots down.
 
-    Translations add up and rotations multiply along the path (file axes).
-    """
+    Translations add up and rotations compose along the path (file axes). The graph is checked first
+    (`_instance_counts`), so the walk only goes where instances are, in plain integers."""
     children = {
         c
         for kind, data in scene.nodes.values()
         for c in (data[0] if kind == "G" else (data[0],) if kind == "T" else ())
     }
     roots = [n for n, (kind, _) in scene.nodes.items() if kind == "T" and n not in children] or [0]
-    stack = [(root, np.zeros(3, int), np.eye(3, dtype=int), "", -1, ()) for root in roots]
-    instances, walked = [], 0
+    below = _instance_counts(scene, roots, where)
+    stack = [(root, (0, 0, 0), _IDENTITY, "", -1) for root in roots]
+    instances = []
     while stack:
-        node, translation, rotation, name, layer, path = stack.pop()
-        walked += 1
-        if walked > MAX_NODES_WALKED:
-            raise VoxFormatError(f"{where}: the scene graph takes more than {MAX_NODES_WALKED} steps to walk")
-        if node in path:
-            raise VoxFormatError(f"{where}: scene node {node} contains itself")
-        if len(path) == MAX_DEPTH:
-            raise VoxFormatError(f"{where}: the scene graph is deeper than {MAX_DEPTH} nodes")
-        path += (node,)
-        kind, data = scene.nodes.get(node, (None, None))
+        node, translation, rotation, name, layer = stack.pop()
+        if not below[node]:
+            continue
+        kind, data = scene.nodes[node]
         if kind == "T":
             child, node_layer, t, r, attributes = data
-            if attributes.get("_hidden") == "1" or node_layer in scene.hidden_layers:
-                continue
-            name = attributes.get("_name", name)
-            stack.append((child, translation + rotation @ np.array(t), rotation @ r, name, node_layer, path))
+            turned = _turned(rotation, t)
+            moved = (translation[0] + turned[0], translation[1] + turned[1], translation[2] + turned[2])
+            stack.append((child, moved, _compose(rotation, r), attributes.get("_name", name), node_layer))
         elif kind == "G":
-            stack.extend((c, translation, rotation, name, layer, path) for c in reversed(data[0]))
-        elif kind == "S":
-            models = [m for m in data[0] if 0 <= m < len(scene.models)]
-            instances.extend((m, translation, rotation, name, layer) for m in models)
+            stack.extend((c, translation, rotation, name, layer) for c in reversed(data[0]))
+        else:
+            instances.extend((m, translation, rotation, name, layer) for m in data[0] if 0 <= m < len(scene.models))
     return instances
 
 
-def _box(size, translation, rotation) -> tuple[np.ndarray, np.ndarray]:
-    """(lowest cell, extent) of a model of `size` rotated about its centre and moved to `translation`.
+def _instance_counts(scene: _Scene, roots: list, where: str) -> dict[int, int]:
+    """How many instances the walk finds under each node it reaches, worked out once per node rather than
+    once per path; refuses a node that contains itself, a path more than MAX_DEPTH nodes long, a walk of
+    more than MAX_NODES_WALKED steps (a shared node is a step on every path to it) and more than
+    MAX_INSTANCES instances, before a step of the walk is taken."""
+    below: dict[int, int] = {}
+    steps: dict[int, int] = {}  # visits of the walk from each node down, counted up to the bound
+    height: dict[int, int] = {}  # nodes on the longest path from each node down
+    path: set[int] = set()
+
+    def count(node: int, depth: int) -> None:
+        if node in path:
+            raise VoxFormatError(f"{where}: scene node {node} contains itself")
+        if node not in below:
+            if depth > MAX_DEPTH:
+                raise VoxFormatError(f"{where}: the scene graph is deeper than {MAX_DEPTH} nodes")
+            path.add(node)
+            nodes = _walked_children(scene, node)
+            for child in nodes:
+                count(child, depth + 1)
+            path.discard(node)
+            below[node] = min(MAX_INSTANCES + 1, _shapes(scene, node) + sum(below[c] for c in nodes))
+            steps[node] = min(MAX_NODES_WALKED + 1, 1 + sum(steps[c] for c in nodes))
+            height[node] = 1 + max((height[c] for c in nodes), default=0)
+        if depth + height[node] - 1 > MAX_DEPTH:
+            raise VoxFormatError(f"{where}: the scene graph is deeper than {MAX_DEPTH} nodes")
+
+    for root in roots:
+        count(root, 1)
+    if sum(steps[root] for root in roots) > MAX_NODES_WALKED:
+        raise VoxFormatError(f"{where}: the scene graph takes more than {MAX_NODES_WALKED} steps to walk")
+    _check_instances(sum(below[root] for root in roots), where)
+    return below
+
+
+def _walked_children(scene: _Scene, node: int) -> list[int]:
+    """The nodes the walk goes on to from `node`: a visible transform's child, a group's children."""
+    kind, data = scene.nodes.get(node, (None, None))
+    if kind == "T":
+        child, layer, _, _, attributes = data
+        return [] if attributes.get("_hidden") == "1" or layer in scene.hidden_layers else [child]
+    return list(data[0]) if kind == "G" else []
+
+
+def _shapes(scene: _Scene, node: int) -> int:
+    """The instances a shape node places itself: the models it lists that the file has."""
+    kind, data = scene.nodes.get(node, (None, None))
+    return sum(0 <= m < len(scene.models) for m in data[0]) if kind == "S" else 0
+
+
+def _turned(rotation, vector) -> tuple[int, int, int]:
+    """R v for a rotation R as (columns, signs)."""
+    (c0, c1, c2), (s0, s1, s2) = rotation
+    return s0 * vector[c0], s1 * vector[c1], s2 * vector[c2]
+
+
+@cache
+def _compose(outer, inner):
+    """The rotation outer @ inner, both as (columns, signs); there are only 48 rotations, so it is cached."""
+    (columns, signs), (inner_columns, inner_signs) = outer, inner
+    return tuple(inner_columns[c] for c in columns), tuple(s * inner_signs[c] for c, s in zip(columns, signs))
+
+
+def _anchor(size, rotation) -> tuple[int, int, int]:
+    """Where a model of `size` turned by `rotation` has its corner, from its translation t: our cell (y up)
+    of its [0, 0, 0] is (t.x + dx, t.z + dz, dy - t.y) for the (dx, dz, dy) returned.
 
     As MagicaVoxel places them: cell v goes to floor(R (v + 0.5 - size // 2)) + t, the cell's centre
-    turned; so on an axis the rotation flips, a cell lands one lower than R (v - size // 2) + t."""
-    size = np.array(size)
-    corners = np.array([[x, y, z] for x in (0, size[0] - 1) for y in (0, size[1] - 1) for z in (0, size[2] - 1)])
-    flipped = rotation.sum(axis=1) < 0
-    lo = ((corners - size // 2) @ rotation.T).min(axis=0) + translation - flipped
-    return lo, np.abs(rotation) @ size
+    turned; so on an axis the rotation flips, a cell lands one lower than R (v - size // 2) + t. The
+    file's box [lo, lo + turned size) is ours with x, z = the file's x, y and our z in [-hi, -lo) of its y."""
+    columns, signs = rotation
+    turned = [size[c] for c in columns]
+    low = [-(side // 2) if s > 0 else side // 2 - side for side, s in zip(turned, signs)]
+    return low[0], low[2], -low[1] - turned[1]
 
 
-def _place(model: np.ndarray, lo, rotation, palette, name, layer, materials) -> VoxModel:
-    """The model turned by `rotation` (a signed permutation: axes swapped, then flipped) with its box at `lo`."""
-    placed = model.transpose([int(np.flatnonzero(row)[0]) for row in rotation])
-    flipped = tuple(axis for axis, row in enumerate(rotation) if row.sum() < 0)
-    if flipped:
-        placed = np.flip(placed, flipped)
-    corner = (int(lo[0]), int(lo[2]), -int(lo[1] + placed.shape[1]))  # file y in [lo, hi) is ours z in [-hi, -lo)
-    return VoxModel(_y_up(placed), palette, corner, name, layer, materials)
-
-
-def _y_up(model: np.ndarray) -> np.ndarray:
-    """A model in file axes ([x, y, z], z up) in ours: our [x, y, z] is the file's [x, -z, y]."""
-    return np.ascontiguousarray(model.transpose(0, 2, 1)[:, :, ::-1])
+def _turn(model: _Model, size, rotation) -> VoxPart:
+    """A model's voxels turned by `rotation` (axes swapped, then flipped) and taken into our axes: the
+    file's (x, y, z) of the turned box is our (x, z, height - 1 - y), a turn, never a mirror."""
+    columns, signs = rotation
+    turned = [size[c] for c in columns]
+    ours = np.empty(model.coords.shape, np.int16)
+    for axis, ours_axis in enumerate((0, 2, 1)):
+        ours[ours_axis] = model.coords[columns[axis]]
+        if (signs[axis] < 0) != (axis == 1):  # flipped by the rotation, or not, against the file's y
+            np.subtract(turned[axis] - 1, ours[ours_axis], out=ours[ours_axis])
+    return VoxPart((turned[0], turned[2], turned[1]), ours, model.values)
 
 
 def _z_up(model: np.ndarray) -> np.ndarray:
-    """The inverse of `_y_up`: a model of ours in the file's axes."""
+    """Our model in the file's axes ([x, y, z], z up): our [x, y, z] is the file's [x, -z, y]."""
     return model[:, :, ::-1].transpose(0, 2, 1)
 
 

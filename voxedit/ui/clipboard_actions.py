@@ -2,7 +2,11 @@
 
 Copy also puts the clip on the system clipboard, so two editor windows can
 exchange one; Paste takes a clip from there first, and shows it where a
-click would put it (the paste tool: R turns it, X and Z flip it).
+click would put it (the paste tool: R turns it, X and Z flip it). Whatever
+else is there under the clip's name (damaged, hostile, too large) is
+refused with a ClipFormatError, which the status bar shows, and nothing is
+pasted. A clip larger than another window would take (MAX_CLIP_CELLS) is
+kept for this window only.
 """
 
 from __future__ import annotations
@@ -11,7 +15,7 @@ import math
 
 from PySide6 import QtCore, QtGui, QtWidgets
 
-from voxedit.edit.clipboard import CLIP_MIME, Clip
+from voxedit.edit.clipboard import CLIP_MIME, MAX_CLIP_CELLS, Clip, ClipFormatError
 from voxedit.session import EditorSession
 from voxedit.ui.dialogs import add_buttons, make_action
 from voxedit.ui.palette_panel import swatch
@@ -47,7 +51,9 @@ class ClipboardActions(QtCore.QObject):
         add("flip_z", "Flip Paste Along Z", "Z", lambda: self._paste_tool("flip", 2))
         replace = add("paste_replaces", "Paste &Replaces", "", self._on_paste_replaces_toggled)
         replace.setCheckable(True)
+        replace.setChecked(session.tools.paste_replaces)
         replace.setToolTip("Pasting writes the clip's air too (off: the clip's air leaves the world alone)")
+        session.tools.events.paste_replaces.connect(lambda on: replace.setChecked(on))  # a script may set it
         for name, key, direction in NUDGES:
             add(f"nudge_{name}", f"Nudge Selection {direction.capitalize()}", key, lambda d=direction: self.nudge(d))
             add(
@@ -56,8 +62,8 @@ class ClipboardActions(QtCore.QObject):
                 f"Alt+{key}",
                 lambda d=direction: self.nudge(d, True),
             )
-        session.events.tool_changed.connect(self._on_tool_changed)
-        self._on_tool_changed(session.tool_name)
+        session.tools.events.name.connect(self._on_tool_changed)
+        self._on_tool_changed(session.tools.name)
 
     def _add(self, name, text, shortcut, slot) -> QtGui.QAction:
         action = make_action(self.window, name, text, shortcut, slot)
@@ -70,10 +76,10 @@ class ClipboardActions(QtCore.QObject):
             self.actions[action].setEnabled(name == "paste")
 
     def _on_paste_replaces_toggled(self) -> None:
-        self.session.set_paste_mode("replace" if self.actions["paste_replaces"].isChecked() else "merge")
+        self.session.tools.paste_replaces = self.actions["paste_replaces"].isChecked()
 
     def _paste_tool(self, method: str, value: int) -> None:
-        if self.session.tool_name == "paste":
+        if self.session.tools.name == "paste":
             getattr(self.session.tool, method)(value)
 
     def _with_selection(self, command) -> None:
@@ -94,26 +100,40 @@ class ClipboardActions(QtCore.QObject):
         self._with_selection(cut)
 
     def _publish(self, clip: Clip) -> None:
+        """Put the clip on the system clipboard; one past what `Clip.from_bytes` takes goes there as text
+        only, so that a paste here takes the session's clip rather than an older one from there."""
         data = QtCore.QMimeData()
-        data.setData(CLIP_MIME, QtCore.QByteArray(clip.to_bytes()))
         sx, sy, sz = clip.shape
-        data.setText(f"voxedit clip, {sx} × {sy} × {sz}")
+        if clip.voxels.size <= MAX_CLIP_CELLS:
+            data.setData(CLIP_MIME, QtCore.QByteArray(clip.to_bytes()))
+            data.setText(f"voxedit clip, {sx} × {sy} × {sz}")
+        else:
+            data.setText(f"voxedit clip, {sx} × {sy} × {sz}, too large for other windows")
+            self.window.statusBar().showMessage(
+                f"Copied {sx} × {sy} × {sz}: more than the {MAX_CLIP_CELLS:,} cells another window takes, so it "
+                "pastes in this window only",
+                8000,
+            )
         QtWidgets.QApplication.clipboard().setMimeData(data)
 
     def clip(self) -> Clip | None:
-        """The clip to paste: one another window put on the system clipboard, else the session's."""
+        """The clip to paste: one another window put on the system clipboard, else the session's. None when
+        there is none, or when what the system clipboard holds as a clip is not one (the status bar says
+        which)."""
         data = QtWidgets.QApplication.clipboard().mimeData()
         if data is not None and data.hasFormat(CLIP_MIME):
             try:
                 return Clip.from_bytes(bytes(data.data(CLIP_MIME)))
-            except ValueError:
-                pass
+            except ClipFormatError as error:
+                self.window.statusBar().showMessage(f"Cannot paste the clip on the clipboard: {error}", 10000)
+                return None
+        if self.session.clipboard is None:
+            self.window.statusBar().showMessage("The clipboard is empty", 5000)
         return self.session.clipboard
 
     def paste(self) -> None:
         clip = self.clip()
         if clip is None:
-            self.window.statusBar().showMessage("The clipboard is empty", 5000)
             return
         self.session.start_paste(clip)
         self.window.statusBar().showMessage("Click to paste; R turns, X and Z flip, Esc cancels", 8000)
@@ -122,7 +142,7 @@ class ClipboardActions(QtCore.QObject):
         clip = self.clip()
         if clip is not None:
             try:
-                self.session.paste(clip, None, self.session.paste_mode)
+                self.session.paste(clip, None, self.session.tools.paste_mode)
             except ValueError as error:
                 self.window.statusBar().showMessage(str(error), 8000)
 
@@ -141,7 +161,7 @@ class ClipboardActions(QtCore.QObject):
                 combo.addItem(swatch(block.color), block.name, block.id)
             choices.append(combo)
             form.addRow(title, combo)
-        choices[0].setCurrentIndex(max(0, choices[0].findData(self.session.brush.block)))
+        choices[0].setCurrentIndex(max(0, choices[0].findData(self.session.tools.brush.block)))
         add_buttons(dialog, form)
         if dialog.exec() == QtWidgets.QDialog.DialogCode.Accepted:
             self.session.replace_in_selection(None, choices[0].currentData(), choices[1].currentData())
@@ -153,7 +173,7 @@ class ClipboardActions(QtCore.QObject):
         session = self.session
         if session.selection is None:
             return
-        offset = _view_step(session.camera.yaw, direction)
+        offset = _view_step(session.view.camera.yaw, direction)
         if move_contents:
             try:
                 session.move(None, offset)

@@ -100,7 +100,7 @@ class FileActions(QtCore.QObject):
         generator = dialog.generator()
         self.session.set_render_distance(dialog.distance.value())
         self.session.replace_world(World(generator=generator), spawn_camera(generator))
-        self.session.set_camera_mode("fly")
+        self.session.view.camera_mode = "fly"
 
     def open_dialog(self) -> None:
         if not self.maybe_save():

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import signal
 import sys
+from dataclasses import replace
 
 from PySide6 import QtCore, QtGui, QtWidgets
 
@@ -77,8 +78,8 @@ class MainWindow(QtWidgets.QMainWindow):
         self.docks["selection"].setWidget(SelectionPanel(session, commands))
         events = session.events
         events.document_changed.connect(self._update_title)
-        events.render_changed.connect(self._show_render_settings)
-        events.tool_changed.connect(self._on_tool_changed)
+        session.view.events.render.connect(self._show_render_settings)
+        session.tools.events.name.connect(self._on_tool_changed)
         events.message.connect(lambda text: self.statusBar().showMessage(text, 8000))
         self._restore_preferences()
         self._update_title()
@@ -141,16 +142,16 @@ class MainWindow(QtWidgets.QMainWindow):
         for tool in menu_tools():  # every tool registered where its class is defined (voxedit.session)
             name = tool.name
             action = self._toggle(
-                menu, name, tool.text, tool.shortcut, lambda on, n=name: on and self.session.set_tool(n)
+                menu, name, tool.text, tool.shortcut, lambda on, n=name: on and setattr(self.session.tools, "name", n)
             )
-            action.setChecked(name == self.session.tool_name)
+            action.setChecked(name == self.session.tools.name)
             action.setStatusTip(tool.hint)
             group.addAction(action)
             toolbar.addAction(action)
             self.tool_actions[name] = action
         toolbar.addAction(self.clipboard.actions["paste_replaces"])
         menu.addSeparator()
-        self._action(menu, "brush_mode", "Next Brush &Mode (add, remove, paint)", "Tab", self.session.cycle_brush_mode)
+        self._action(menu, "brush_mode", "Next Brush &Mode (add, remove, paint)", "Tab", self.session.tools.next_brush_mode)
         self._action(menu, "smaller", "Smaller Brush", "[", lambda: self._step_radius(-1))
         self._action(menu, "bigger", "Bigger Brush", "]", lambda: self._step_radius(1))
         blocks = menu.addMenu("Block")
@@ -163,13 +164,15 @@ class MainWindow(QtWidgets.QMainWindow):
         overlays = QtGui.QActionGroup(self)
         overlays.setExclusionPolicy(QtGui.QActionGroup.ExclusionPolicy.ExclusiveOptional)
         for name, text, shortcut, setting, on, off in VIEW_TOGGLES:
-            slot = lambda state, s=setting, a=on, b=off: self.session.set_render(**{s: a if state else b})  # noqa: E731
+            slot = lambda state, s=setting, a=on, b=off: setattr(
+                self.session.view, "render", replace(self.session.view.render, **{s: a if state else b})
+            )  # noqa: E731
             action = self._toggle(view_menu, name, text, shortcut, slot)
             if setting == "overlay":
                 overlays.addAction(action)
             toolbar.addAction(action)
             self.view_actions[name] = action
-        self._show_render_settings(self.session.render)
+        self._show_render_settings(self.session.view.render)
         view_menu.addSeparator()
         freeze = self._toggle(view_menu, "freeze", "&Freeze Culling", "F7", self.viewport.set_culling_frozen)
         toolbar.addAction(freeze)
@@ -178,7 +181,7 @@ class MainWindow(QtWidgets.QMainWindow):
         orbit = self._toggle(view_menu, "orbit", "&Orbit Camera", "O", self._on_orbit_toggled)
         toolbar.addAction(orbit)
         self.view_actions["orbit"] = orbit
-        self.session.events.camera_mode_changed.connect(lambda mode: orbit.setChecked(mode == "orbit"))
+        self.session.view.events.camera_mode.connect(lambda mode: orbit.setChecked(mode == "orbit"))
         self._action(view_menu, "frame", "&Frame Selection", "F", self._on_frame_triggered)
         self._action(view_menu, "home", "&Home View", "Home", self.session.home)
         canvas_size = self._action(view_menu, "canvas_size", "&Canvas Size…", "", self._on_canvas_size_triggered)
@@ -202,7 +205,7 @@ class MainWindow(QtWidgets.QMainWindow):
         self.statusBar().showMessage(tool_info(name).hint, 8000)
 
     def _on_orbit_toggled(self, on: bool) -> None:
-        self.session.set_camera_mode("orbit" if on else "fly")
+        self.session.view.camera_mode = "orbit" if on else "fly"
 
     def _on_frame_triggered(self) -> None:
         """Show the selection whole, or the voxel under the cursor's neighbourhood."""
@@ -235,16 +238,16 @@ class MainWindow(QtWidgets.QMainWindow):
     def _on_cancel_triggered(self) -> None:
         """Esc: cancel what the tool is doing (a stroke, a box being drawn, a paste preview), else deselect."""
         session = self.session
-        busy = session.history.in_stroke or session.tool_name == "paste"
-        busy = busy or (session.tool_name == "select" and session.tool.drawing)
+        busy = session.history.in_stroke or session.tools.name == "paste"
+        busy = busy or (session.tools.name == "select" and session.tool.drawing)
         if busy:
             session.tool.abort()
         else:
             session.deselect()
 
     def _step_radius(self, step: int) -> None:
-        brush = self.session.brush
-        self.session.set_brush(radius=max(0, min(32, brush.radius + step)))
+        brush = self.session.tools.brush
+        self.session.tools.brush = replace(self.session.tools.brush, radius=max(0, min(32, brush.radius + step)))
 
     def _action(self, menu, name, text, shortcut, slot) -> QtGui.QAction:
         action = make_action(self, name, text, shortcut, slot)

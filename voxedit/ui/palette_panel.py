@@ -92,7 +92,7 @@ class PalettePanel(QtWidgets.QWidget):
         self.list.currentItemChanged.connect(self._on_current_changed)
         self.list.itemDoubleClicked.connect(lambda _item: self.edit_colour())
         session.events.palette_changed.connect(lambda _change: self._refresh_soon.start())
-        session.events.brush_changed.connect(self._on_brush_changed)
+        session.tools.events.brush.connect(self._on_brush_changed)
         self.refresh()
 
     def _button(self, row, name, text, tip, slot) -> QtWidgets.QToolButton:
@@ -120,7 +120,7 @@ class PalettePanel(QtWidgets.QWidget):
             self.list.addItem(item)
         self.list.blockSignals(was)
         self.sort.setChecked(self.session.colours.sort == "hue")
-        self._on_brush_changed(self.session.brush)
+        self._on_brush_changed(self.session.tools.brush)
         self._name_shortcuts()
 
     def item_of(self, block_id: int) -> QtWidgets.QListWidgetItem | None:
@@ -177,7 +177,7 @@ class PalettePanel(QtWidgets.QWidget):
     # ------------------------------------------------------------- editing
     def add_colour(self) -> None:
         """The colour dialog; the colour chosen becomes a new entry, and the current block."""
-        current = self.session.palette[self.session.brush.block].rgba
+        current = self.session.palette[self.session.tools.brush.block].rgba
         options = QtWidgets.QColorDialog.ColorDialogOption.ShowAlphaChannel
         color = QtWidgets.QColorDialog.getColor(QtGui.QColor(*current), self, "Add a Colour", options)
         if color.isValid():

@@ -9,6 +9,7 @@ back.
 from __future__ import annotations
 
 from contextlib import contextmanager
+from dataclasses import replace
 
 from PySide6 import QtCore, QtWidgets
 
@@ -63,7 +64,7 @@ class BrushPanel(QtWidgets.QWidget):
         self.mirror_x, self.mirror_x_at = self._mirror_row(form, "Mirror X at x =")
         self.mirror_z, self.mirror_z_at = self._mirror_row(form, "Mirror Z at z =")
         self._widgets = (self.shape, self.mode, self.radius_slider, self.radius, *self._mirrors())
-        self._on_brush_changed(session.brush)
+        self._on_brush_changed(session.tools.brush)
         self.shape.currentTextChanged.connect(self._on_widget_changed)
         self.mode.currentTextChanged.connect(self._on_widget_changed)
         self.radius_slider.valueChanged.connect(self.radius.setValue)
@@ -72,7 +73,7 @@ class BrushPanel(QtWidgets.QWidget):
             widget.toggled.connect(self._on_widget_changed)
         for widget in (self.mirror_x_at, self.mirror_z_at):
             widget.valueChanged.connect(self._on_widget_changed)
-        session.events.brush_changed.connect(self._on_brush_changed)
+        session.tools.events.brush.connect(self._on_brush_changed)
 
     def _mirrors(self):
         return (self.mirror_x, self.mirror_x_at, self.mirror_z, self.mirror_z_at)
@@ -89,14 +90,15 @@ class BrushPanel(QtWidgets.QWidget):
         return check, at
 
     def _on_widget_changed(self, *_) -> None:
-        self.session.set_brush(
+        self.session.tools.brush = replace(
+            self.session.tools.brush,
             shape=self.shape.currentText(),
             mode=self.mode.currentText(),
             radius=self.radius.value(),
             mirror_x=self.mirror_x_at.value() if self.mirror_x.isChecked() else None,
             mirror_z=self.mirror_z_at.value() if self.mirror_z.isChecked() else None,
         )
-        self.session.set_tool("brush")
+        self.session.tools.name = "brush"
 
     def _on_brush_changed(self, brush: BrushSettings) -> None:
         with quiet(*self._widgets):
@@ -132,7 +134,7 @@ class LightPanel(QtWidgets.QWidget):
         self.emitter.currentIndexChanged.connect(self._on_widget_changed)
         self.place.toggled.connect(self._on_widget_changed)
         self.use.clicked.connect(self._on_widget_changed)
-        session.events.light_changed.connect(self._on_light_changed)
+        session.tools.events.light.connect(self._on_light_changed)
         session.events.palette_changed.connect(lambda _change: self._list_emitters())
         self._list_emitters()
 
@@ -145,11 +147,15 @@ class LightPanel(QtWidgets.QWidget):
             if not self.emitter.count():
                 self.emitter.addItem("no colour gives off light", None)
         self.emitter.setEnabled(self.emitter.itemData(0) is not None)
-        self._on_light_changed(self.session.light)
+        self._on_light_changed(self.session.tools.light)
 
     def _on_widget_changed(self, *_) -> None:
-        self.session.set_light(block=self.emitter.currentData(), mode="place" if self.place.isChecked() else "remove")
-        self.session.set_tool("light")
+        self.session.tools.light = replace(
+            self.session.tools.light,
+            block=self.emitter.currentData(),
+            mode="place" if self.place.isChecked() else "remove",
+        )
+        self.session.tools.name = "light"
 
     def _on_light_changed(self, light: LightSettings) -> None:
         with quiet(self.emitter, self.place, self.remove):

@@ -44,7 +44,7 @@ class SceneOverlays:
         events.paste_preview_changed.connect(self._on_paste_preview_changed)
         events.canvas_changed.connect(lambda _canvas: self._show_lines())
         self._preview = None
-        events.render_changed.connect(self._on_render_changed)
+        session.view.events.render.connect(self._on_render_changed)
         self._world = session.world
         self._world.add_listener(self._on_world_changed)
         events.world_replaced.connect(self._on_world_replaced)

@@ -6,7 +6,7 @@ from PySide6 import QtCore, QtWidgets
 
 from voxedit.edit import Box, Selection
 from voxedit.session import EditorSession
-from voxedit.session.box_tools import SELECTION_MODES, SELECTION_SHAPES
+from voxedit.session.settings import SELECTION_MODES, SELECTION_SHAPES
 from voxedit.ui.dialogs import spin_row
 from voxedit.ui.panels import quiet
 from voxedit.world import WORLD_HEIGHT
@@ -19,8 +19,13 @@ class SelectionPanel(QtWidgets.QWidget):
         super().__init__()
         self.session = session
         form = QtWidgets.QFormLayout(self)
-        self.modes = self._choices(form, "Drawing", SELECTION_MODES, session.selection_mode, session.set_selection_mode)
-        self.shapes = self._choices(form, "Selects", SELECTION_SHAPES, session.selection_shape, self._on_shape_chosen)
+        tools = session.tools
+        self.modes = self._choices(
+            form, "Drawing", SELECTION_MODES, tools.selection_mode, lambda mode: setattr(tools, "selection_mode", mode)
+        )
+        self.shapes = self._choices(form, "Selects", SELECTION_SHAPES, tools.selection_shape, self._on_shape_chosen)
+        tools.events.selection_mode.connect(lambda mode: self.modes[mode].setChecked(True))  # a script set it
+        tools.events.selection_shape.connect(lambda shape: self.shapes[shape].setChecked(True))
         self.corners = []
         for title in ("From (x, y, z)", "To (x, y, z), exclusive"):
             row, spins = spin_row((0, 0, 0), [-1_000_000, 0, -1_000_000], [1_000_000, WORLD_HEIGHT, 1_000_000])
@@ -56,8 +61,8 @@ class SelectionPanel(QtWidgets.QWidget):
         return buttons
 
     def _on_shape_chosen(self, shape: str) -> None:
-        self.session.set_selection_shape(shape)
-        self.session.set_tool("select")
+        self.session.tools.selection_shape = shape
+        self.session.tools.name = "select"
 
     def _on_corner_edited(self) -> None:
         values = [spin.value() for spin in self.corners]

@@ -81,14 +81,14 @@ class Viewport(QtCore.QObject):
         )
         self.canvas.installEventFilter(self)
         events = session.events
-        redraws = (events.render_changed, events.meshes_ready, events.snapshots_ready, events.meshes_removed)
+        redraws = (session.view.events.render, events.meshes_ready, events.snapshots_ready, events.meshes_removed)
         for signal in (*redraws, events.palette_changed):
             signal.connect(self.request_draw)
         for signal in (events.selection_changed, events.paste_preview_changed, events.canvas_changed):
             signal.connect(self._on_scene_changed)
         for signal in (events.meshes_ready, events.palette_changed):  # what is under the cursor may have changed
             signal.connect(lambda *_: self._show_cursor_info())
-        events.camera_changed.connect(self._on_camera_changed)
+        session.view.events.camera.connect(self._on_camera_changed)
         self._timer = QtCore.QTimer(self)
         self._timer.setInterval(16)
         self._timer.timeout.connect(self._on_timer_tick)
@@ -102,11 +102,11 @@ class Viewport(QtCore.QObject):
     def _draw_frame(self) -> None:
         started = time.perf_counter()
         session = self.session
-        render = session.render
-        if render.occlusion_culling and self._inside_notice(self.cull_camera or session.camera):
+        render = session.view.render
+        if render.occlusion_culling and self._inside_notice(self.cull_camera or session.view.camera):
             render = replace(render, occlusion_culling=False)  # from inside rock the walk misses what shows
         memory = session.world.memory_stats()
-        stats = self.presenter.draw(session.camera, render, self.cull_camera, memory, self.mesh_budget_ms())
+        stats = self.presenter.draw(session.view.camera, render, self.cull_camera, memory, self.mesh_budget_ms())
         if stats.chunks_to_mesh:
             self.request_draw()
         self.frames_drawn += 1
@@ -130,7 +130,7 @@ class Viewport(QtCore.QObject):
 
     def set_culling_frozen(self, frozen: bool) -> None:
         """Stop the culling camera where it is (True) while the view camera flies on."""
-        self.cull_camera = Camera(**vars(self.session.camera)) if frozen else None
+        self.cull_camera = Camera(**vars(self.session.view.camera)) if frozen else None
         self.request_draw()
 
     # ----------------------------------------------------------------- input
@@ -158,7 +158,7 @@ class Viewport(QtCore.QObject):
             self._on_wheel(event)
         elif kind == "pointer_leave" and self._drag is None:
             self._pointer = None  # the preview shows where a click would act: with the pointer gone, nowhere
-            self.session.set_preview(None)
+            self.session.view.render = replace(self.session.view.render, preview=None)
 
     def _on_pointer_down(self, event: dict) -> None:
         button, x, y = event.get("button"), event["x"], event["y"]
@@ -170,7 +170,7 @@ class Viewport(QtCore.QObject):
                 return
             self.session.tool.press(self.ray(x, y), frozenset(modifiers))
         elif button in LOOK_BUTTONS:
-            if self.session.camera_mode == "fly":
+            if self.session.view.camera_mode == "fly":
                 self._drag = ("look", x, y)
             else:
                 self._pivot = self.pivot_at(x, y)
@@ -192,25 +192,25 @@ class Viewport(QtCore.QObject):
             self._show_cursor_info()
 
     def _turn(self, kind: str, dx: float, dy: float) -> None:
-        session, camera = self.session, self.session.camera
+        session, camera = self.session, self.session.view.camera
         pitch = dy if session.invert_y else -dy
         if kind == "look":
-            session.set_camera(camera.turned(dx * session.look_sensitivity, pitch * session.look_sensitivity))
+            session.view.camera = camera.turned(dx * session.look_sensitivity, pitch * session.look_sensitivity)
         elif kind == "orbit":
-            session.set_camera(
-                camera.orbited(self._pivot, -dx * ORBIT_DEGREES_PER_PIXEL, pitch * ORBIT_DEGREES_PER_PIXEL)
+            session.view.camera = camera.orbited(
+                self._pivot, -dx * ORBIT_DEGREES_PER_PIXEL, pitch * ORBIT_DEGREES_PER_PIXEL
             )
         else:
             # pan so that the point under the cursor stays under it: a pixel is this many cells at the pivot
             distance = float(np.linalg.norm(camera.position - self._pivot))
             per_pixel = 2 * distance * math.tan(math.radians(camera.fov) / 2) / max(1, self.canvas.height())
-            session.set_camera(camera.panned(-dx * per_pixel, dy * per_pixel))
+            session.view.camera = camera.panned(-dx * per_pixel, dy * per_pixel)
 
     def _on_wheel(self, event: dict) -> None:
         closer = event["dy"] < 0
-        if self.session.camera_mode == "orbit":
+        if self.session.view.camera_mode == "orbit":
             pivot = self.pivot_at(event["x"], event["y"])
-            self.session.set_camera(self.session.camera.zoomed(pivot, 0.85 if closer else 1 / 0.85))
+            self.session.view.camera = self.session.view.camera.zoomed(pivot, 0.85 if closer else 1 / 0.85)
         else:
             factor = 1.25 if closer else 0.8
             self.speed = min(SPEED_RANGE[1], max(SPEED_RANGE[0], self.speed * factor))
@@ -243,7 +243,7 @@ class Viewport(QtCore.QObject):
         brought up to date only when the next frame is drawn, so a click just
         after the layout changed would aim through the old size.
         """
-        return self.session.camera.ray(x, y, max(1, self.canvas.width()), max(1, self.canvas.height()))
+        return self.session.view.camera.ray(x, y, max(1, self.canvas.width()), max(1, self.canvas.height()))
 
     def _on_timer_tick(self) -> None:
         now = time.perf_counter()
@@ -256,7 +256,9 @@ class Viewport(QtCore.QObject):
         up = sum(MOVE_KEYS[k][2] for k in self._held)
         step = self.speed * dt
         session = self.session
-        session.set_camera(session.camera.moved(forward * step, right * step, up * step, session.horizontal_flight))
+        session.view.camera = session.view.camera.moved(
+            forward * step, right * step, up * step, session.horizontal_flight
+        )
 
     @property
     def held_keys(self) -> frozenset[str]:
@@ -303,14 +305,14 @@ class Viewport(QtCore.QObject):
 
     def _screen_point(self, point) -> tuple[float, float] | None:
         width, height = max(1, self.canvas.width()), max(1, self.canvas.height())
-        clip = frame_camera(self.session.camera, width, height).view_projection() @ np.array([*point, 1.0])
+        clip = frame_camera(self.session.view.camera, width, height).view_projection() @ np.array([*point, 1.0])
         if clip[3] <= 0:
             return None
         return (clip[0] / clip[3] + 1) / 2 * width, (1 - clip[1] / clip[3]) / 2 * height
 
     def _show_cursor_info(self) -> None:
         session = self.session
-        camera = session.camera
+        camera = session.view.camera
         text = f"camera {camera.x:.0f} {camera.y:.0f} {camera.z:.0f}  speed {self.speed:.0f}"
         hit = aim(session, self.ray(*self._pointer)) if self._pointer is not None else None
         if hit is not None and 0 <= hit.voxel[1] < WORLD_HEIGHT:

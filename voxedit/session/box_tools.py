@@ -6,18 +6,12 @@ As the brush tools, they take rays, so the window, scripts and tests drive them 
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
-from voxedit.edit import Box, Clip, Selection, select_connected
-from voxedit.session.tool_registry import register_tool
+from voxedit.edit import Box, Clip, Hit, Selection, select_connected
+from voxedit.session.tool_registry import ToolHost, register_tool
 from voxedit.session.tools import Tool, aim, cell_on_plane
 from voxedit.world import WORLD_HEIGHT
-
-if TYPE_CHECKING:
-    from voxedit.edit import Hit
-    from voxedit.session.session import EditorSession
 
 
 @register_tool(
@@ -32,7 +26,7 @@ class SelectTool(Tool):
     drag sets the height along the face's normal. The wand selects the connected body of a block instead.
     The result replaces, adds to (Ctrl, or the mode "add") or takes from ("subtract") the selection."""
 
-    def __init__(self, session: EditorSession):
+    def __init__(self, session: ToolHost):
         self.session = session
         self._stage = "idle"  # idle, base (dragging it), height (base done, waiting for or in the height drag)
         self._before: Selection | None = None  # the selection the operation started from
@@ -136,7 +130,7 @@ class PasteTool(Tool):
     """A clip shown where a click would paste it, resting on the face under the cursor; R turns it, X and Z
     flip it, a click places it (in the session's paste mode), Esc puts it away."""
 
-    def __init__(self, session: EditorSession):
+    def __init__(self, session: ToolHost):
         self.session = session
         self.clip: Clip | None = None
         self.at: tuple[int, int, int] | None = None

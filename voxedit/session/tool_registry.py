@@ -1,7 +1,7 @@
 """Every editing tool, registered where its class is defined, as pygfx registers its render functions.
 
 A tool is one class with `@register_tool(name, text, shortcut, hint)` on it:
-its name is what `EditorSession.set_tool` takes, its text and shortcut make
+its name is what `session.tools.name` takes, its text and shortcut make
 its entry in the window's Tools menu and toolbar, and its hint is the status
 bar's line while it is active. The session makes one of each registered
 tool (`make_tools`) and the window builds its menu from `menu_tools`, so
@@ -12,6 +12,21 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any, Protocol
+
+
+class ToolHost(Protocol):
+    """What a tool drives: the session (`EditorSession`), seen from below so that the tools' modules never
+    import the session's: its world, settings, history and events, and the commands the tools call
+    (`select`, `paste`, `apply`, `colours`)."""
+
+    world: Any
+    tools: Any
+    view: Any
+    history: Any
+    events: Any
+    canvas: Any
+    toolbox: dict
 
 
 @dataclass(frozen=True)

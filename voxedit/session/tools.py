@@ -11,17 +11,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from voxedit.edit import Brush, Fill, Hit, pick
 from voxedit.edit.fill import FILL_LIMIT, FILL_REACH
 from voxedit.session.settings import BrushSettings
-from voxedit.session.tool_registry import register_tool
-
-if TYPE_CHECKING:
-    from voxedit.session.session import EditorSession
+from voxedit.session.tool_registry import ToolHost, register_tool
 
 PICK_DISTANCE = 400.0
 #: how the preview shows what a click would do: add, remove, and the rest (paint takes the block's colour)
@@ -45,7 +41,7 @@ class Tool:
         self.abort()
 
 
-def aim(session: EditorSession, ray) -> Hit | None:
+def aim(session: ToolHost, ray) -> Hit | None:
     """What a ray points at: the first voxel it meets, or on an empty canvas the ground grid (as if the
     grid were the top of solid cells), so the first click can add a voxel there."""
     hit = pick(session.world, *ray, PICK_DISTANCE)
@@ -62,7 +58,7 @@ def aim(session: EditorSession, ray) -> Hit | None:
 class StrokeTool(Tool):
     """Shared press / drag / release handling; subclasses say where a dab goes and what it does."""
 
-    def __init__(self, session: EditorSession):
+    def __init__(self, session: ToolHost):
         self.session = session
         self._last: np.ndarray | None = None
 
@@ -132,7 +128,7 @@ class BrushTool(StrokeTool):
     """Brush strokes. An add stroke keeps the surface it started on: its dabs land on the plane of the first
     face, as in MagicaVoxel's and Goxel's drag, instead of each on the last one (climbing to the camera)."""
 
-    def __init__(self, session: EditorSession):
+    def __init__(self, session: ToolHost):
         super().__init__(session)
         self._plane: tuple[int, int, int] | None = None  # the add stroke's (axis, layer of cells, face plane)
 
@@ -240,7 +236,7 @@ class EyedropperTool(Tool):
     """A click takes the block under the cursor as the current block (I), then hands back to the tool it
     was chosen from; Alt+click does the same with any tool."""
 
-    def __init__(self, session: EditorSession):
+    def __init__(self, session: ToolHost):
         self.session = session
         self.returning = "brush"
 

@@ -6,6 +6,7 @@ import sqlite3
 import numpy as np
 import pytest
 
+from tests.storage.sealing import reseal
 from voxedit.blocks import block_id
 from voxedit.edit import History, add_colour, remove_colour, update_colour
 from voxedit.storage import DamagedChunkError, WorldDocument, open_world, save_world
@@ -177,6 +178,7 @@ def test_a_freed_id_is_no_block_until_it_is_given_again(tmp_path):
     records = json.loads(connection.execute("SELECT value FROM meta WHERE key = 'palette'").fetchone()[0])
     records[red] = None
     connection.execute("UPDATE meta SET value = ? WHERE key = 'palette'", (json.dumps(records),))
+    reseal(connection)  # forged whole, checksums and all: the chunks must still be caught
     connection.commit()
     connection.close()
     with pytest.raises(DamagedChunkError, match="unknown block ids"):

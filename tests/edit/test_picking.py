@@ -1,4 +1,4 @@
-"""Picking by DDA against a brute-force march in tiny steps."""
+"""Picking by DDA against an exact reference: the least entry distance into any solid cell."""
 
 import math
 
@@ -13,18 +13,26 @@ from voxedit.world import World
 STONE = block_id("stone")
 
 
-def slow_pick(world, origin, direction, max_distance=60.0, step=1e-3):
+def entry_distance(origin, direction, cell) -> float | None:
+    """Where a ray enters a cell's unit box (the slab method), or None when it misses it: exact, where a march
+    in small steps can step past a corner the ray just clips."""
+    near, far = 0.0, math.inf
+    for o, v, c in zip(origin, direction, cell):
+        if abs(v) < 1e-12:
+            if not c <= o < c + 1:
+                return None
+            continue
+        a, b = (c - o) / v, (c + 1 - o) / v
+        near, far = max(near, min(a, b)), min(far, max(a, b))
+    return near if near <= far else None
+
+
+def first_entry(world, origin, direction, lo, hi, max_distance=60.0) -> float | None:
+    """The least entry distance of the ray into any solid cell of the box [lo, hi): what picking must find."""
     d = np.asarray(direction, float) / np.linalg.norm(direction)
-    previous = tuple(math.floor(c) for c in origin)
-    t = 0.0
-    while t < max_distance:
-        t += step
-        cell = tuple(math.floor(c) for c in np.asarray(origin) + d * t)
-        if cell != previous:
-            if 0 <= cell[1] < 256 and world.get_voxel(*cell):
-                return cell
-            previous = cell
-    return None
+    solid = np.argwhere(world.get_region(lo, hi)) + lo
+    distances = [t for cell in solid if (t := entry_distance(origin, d, cell)) is not None and t <= max_distance]
+    return min(distances, default=None)
 
 
 def test_ray_down_hits_the_top_face():
@@ -56,5 +64,8 @@ def test_dda_finds_the_same_voxel_as_a_fine_march(direction, seed):
     if world.get_voxel(0, 48, 0):
         return
     hit = pick(world, origin, direction, max_distance=60)
-    expected = slow_pick(world, origin, direction)
-    assert (hit.voxel if hit else None) == expected
+    expected = first_entry(world, origin, direction, (-8, 40, -8), (8, 56, 8))
+    assert (hit is None) == (expected is None)
+    if hit is not None:  # the first solid cell the ray enters (where it clips a corner, either of the ties)
+        d = np.asarray(direction, float) / np.linalg.norm(direction)
+        assert world.get_voxel(*hit.voxel) and abs(entry_distance(origin, d, hit.voxel) - expected) < 1e-9

@@ -203,6 +203,22 @@ def test_more_voxels_placed_than_the_bound_are_refused(tmp_path):
     assert result.edit.changed == side**3
 
 
+def test_chunks_a_solid_fills_are_written_as_one_box_and_far_ones_apart_undoing_exactly(tmp_path):
+    solid = model((40, 40, 8), [(x, y, z, 1 + x % 3) for x in range(40) for y in range(40) for z in range(8)])
+    world = World()
+    cells = [(x, y, z) for x in (30, 69) for y in (64, 71) for z in (30, 69)]  # its corners, in 3 x 1 x 3 chunks
+    before = columns_state(world, cells)
+    result = import_vox(world, write(tmp_path, vox_file(solid)), (30, 64, 30))
+    assert len(result.edit.edits) == 1 and result.edit.changed == solid_count(world) == 40 * 8 * 40
+    after = columns_state(world, cells)
+    result.edit.undo(world)
+    assert_same(columns_state(world, cells), before)
+    result.edit.redo(world)
+    assert_same(columns_state(world, cells), after)
+    apart = import_vox(World(), write(tmp_path, two_voxels((0, 0, 200)), "apart.vox"), (0, 0, 0))
+    assert len(apart.edit.edits) == 2  # one column, but a box of 201 cells for two voxels is not written
+
+
 # ------------------------------------------------------------------- random scenes against a reference
 def rotation_matrix(bits: int) -> np.ndarray:
     first, second = bits & 3, (bits >> 2) & 3
@@ -240,14 +256,15 @@ small_model = st.tuples(
     st.tuples(st.integers(1, 4), st.integers(1, 4), st.integers(1, 3)),
     st.lists(st.tuples(st.integers(0, 4), st.integers(0, 4), st.integers(0, 3), st.integers(0, 40)), max_size=8),
 )
-spot = st.tuples(st.integers(-3000, 3000), st.integers(-3000, 3000), st.integers(0, 40))
+near = st.tuples(st.integers(-40, 40), st.integers(-40, 40), st.integers(0, 40))  # chunks written together
+spot = near | st.tuples(st.integers(-3000, 3000), st.integers(-3000, 3000), st.integers(0, 40))  # or apart
 
 
 @given(st.data())
 def test_random_sparse_scenes_import_exactly_what_the_reference_places_and_undo_exactly(tmp_path_factory, data):
     models = data.draw(st.lists(small_model, min_size=1, max_size=3))
     instance = st.tuples(st.integers(0, len(models) - 1), spot, st.sampled_from(ROTATIONS))
-    instances = data.draw(st.lists(instance, min_size=1, max_size=5))
+    instances = data.draw(st.lists(instance, min_size=1, max_size=8))
     raw = [model(size, voxels) for size, voxels in models]
     path = write(tmp_path_factory.mktemp("scene"), placed(raw, [(m, t, r) for m, t, r in instances]))
     expected, corner = reference(models, [(m, np.array(t), r) for m, t, r in instances])

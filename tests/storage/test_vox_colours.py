@@ -5,6 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from tests.session.test_colours import colourful_vox
 from voxedit.blocks import block_id
 from voxedit.storage import ImportResult, export_vox, import_vox
 from voxedit.storage.models import file_colours, merge_indices, nearest_blocks
@@ -42,9 +43,16 @@ def test_real_files_come_back_with_every_voxel_and_colour(path, tmp_path):
         assert block.rgba == colour.rgba
 
 
-def test_a_second_import_reuses_the_entries_of_the_first(tmp_path):
+@pytest.fixture
+def knight(tmp_path) -> Path:
+    """MagicaVoxel's chr_knight.vox where it lies beside the checkout (CI), else a stand-in of 12 colours
+    written with the project's writer (a fresh clone)."""
+    real = SHARED_VOX / "chr_knight.vox"
+    return real if real.is_file() else colourful_vox(tmp_path / "knight.vox")
+
+
+def test_a_second_import_reuses_the_entries_of_the_first(knight):
     world = World()
-    knight = SHARED_VOX / "chr_knight.vox"
     first = import_vox(world, knight, (0, 10, 0))
     second = import_vox(world, knight, (40, 10, 0))
     assert first.added and second.added == () and second.merged == {}
@@ -142,9 +150,8 @@ def test_the_most_used_colours_get_entries_first(tmp_path):
     assert world.palette[result.added[0]].color == (0, 250, 0) and list(result.merged) == [(250, 0, 0, 255)]
 
 
-def test_nearest_colours_keep_the_palette_as_it_was():
+def test_nearest_colours_keep_the_palette_as_it_was(knight):
     world = World()
-    knight = SHARED_VOX / "chr_knight.vox"
     result = import_vox(world, knight, (0, 10, 0), colours="nearest")
     assert len(world.palette) == 16 and result.added == () and not result.merged
     models = read_vox(knight)

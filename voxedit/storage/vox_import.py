@@ -10,9 +10,10 @@ An import costs what the file places, not the box around it: each part's
 voxels are split by the chunk they land in once per alignment to the chunk
 grid (and reused by every instance with that alignment), later instances
 cover earlier ones chunk by chunk, and only the chunks that receive voxels
-are written, through `commit`: a column of chunks as one box where its
-voxels fill it, else each chunk as the smallest box around its voxels (see
-`_boxes`). Those edits undo and redo as one (`EditGroup`), light included.
+are written, through `commit`: a tile of columns, or a column, as one box
+where its voxels fill it, else each chunk as the smallest box around its
+voxels (see `_boxes`). Those edits undo and redo as one (`EditGroup`),
+light included.
 Past MAX_CHUNKS chunks, or where a voxel would land outside the world's
 height (y in [0, WORLD_HEIGHT); the world has no bound in x and z), the
 import is refused with VoxFormatError before the world or its palette is
@@ -46,7 +47,9 @@ from voxedit.world import CHUNK_SIZE, WORLD_HEIGHT, ChunkKey, World
 MAX_CHUNKS = 2**9
 _CHUNK_SHAPE = (CHUNK_SIZE,) * 3
 _SPAN = MAX_SIDE // CHUNK_SIZE + 1  # chunks a part can reach along an axis, from any alignment
-_SPARSE = 4  # a column's chunks are written one by one when a box around them all is this much larger
+_SPARSE = 4  # chunks are written apart where a box around them would hold this many times their cells
+_TILE = 8  # columns a side of the tiles whose chunks may be written as one box
+_MAX_BOX = 2**21  # cells of a box joining several columns (its lighting: some 120 MiB)
 
 
 @dataclass(frozen=True)
@@ -180,25 +183,40 @@ def _write(world: World, chunks: dict, ids: np.ndarray) -> EditGroup:
 
 
 def _boxes(chunks: dict) -> list[tuple[tuple, tuple, list[ChunkKey]]]:
-    """(lo, hi, chunk keys) of each box to write: the chunks of a column as one box around their voxels,
-    unless that box is more than _SPARSE times the cells of the chunks' own boxes; then each chunk alone,
-    the smallest box around its voxels, top down (a voxel shades what is below it, so writing the top
-    first leaves less to relight). A column at a time is what relights fastest: one box over a column
-    relights its sky once, where its chunks one by one relight the cells under each again, and wider
-    boxes cost far more memory in the lighting (a 256³ box: about 1 GB) for no less time."""
+    """(lo, hi, chunk keys) of each box to write, as few as the voxels allow without wasting cells: the
+    chunks of a tile of _TILE x _TILE columns as one box where that box is dense enough (see `_joined`)
+    and at most _MAX_BOX cells, else those of each column alike, else each chunk alone, the smallest box
+    around its voxels, top down (a voxel shades what is below it, so writing the top first leaves less to
+    relight). One box relights a column's sky once where its chunks one by one relight what is under
+    each again; but the lighting of a box costs some 60 bytes a cell (a 256³ box: about 1 GB), so boxes
+    that join columns stay small."""
     own = {key: _cell_box(key, cells) for key, (cells, _) in chunks.items()}
-    columns: dict = {}
-    for key in sorted(own, key=lambda k: (k[0], k[2], -k[1])):
-        columns.setdefault((key[0], key[2]), []).append(key)
+    keys = sorted(own, key=lambda k: (k[0], k[2], -k[1]))
     boxes = []
-    for keys in columns.values():
-        lo = tuple(min(own[k][0][a] for k in keys) for a in range(3))
-        hi = tuple(max(own[k][1][a] for k in keys) for a in range(3))
-        if _volume(lo, hi) <= _SPARSE * sum(_volume(*own[k]) for k in keys):
-            boxes.append((lo, hi, keys))
-        else:
-            boxes.extend((*own[k], [k]) for k in keys)
+    for tile in _grouped(keys, lambda k: (k[0] // _TILE, k[2] // _TILE)):
+        joined = _joined(own, tile)
+        if joined is not None and _volume(*joined) <= _MAX_BOX:
+            boxes.append((*joined, tile))
+            continue
+        for column in _grouped(tile, lambda k: (k[0], k[2])):
+            joined = _joined(own, column)
+            boxes.extend([(*joined, column)] if joined is not None else [(*own[k], [k]) for k in column])
     return boxes
+
+
+def _grouped(keys: list, by) -> list[list]:
+    """`keys` in groups of equal `by(key)`, each in the order of `keys`."""
+    groups: dict = {}
+    for key in keys:
+        groups.setdefault(by(key), []).append(key)
+    return list(groups.values())
+
+
+def _joined(own: dict, keys: list) -> tuple[tuple, tuple] | None:
+    """The box around the chunks' own boxes, or None where it holds more than _SPARSE times their cells."""
+    lo = tuple(min(own[k][0][a] for k in keys) for a in range(3))
+    hi = tuple(max(own[k][1][a] for k in keys) for a in range(3))
+    return (lo, hi) if _volume(lo, hi) <= _SPARSE * sum(_volume(*own[k]) for k in keys) else None
 
 
 def _volume(lo, hi) -> int:

@@ -248,6 +248,10 @@ def _table(palette: Palette, scene: VoxScene, counts: np.ndarray, mode: str) -> 
     return exact_table(palette, colours, counts)
 
 
+class ClipTooLargeError(VoxFormatError):
+    """A scene too large to show as one clip before it is placed; `import_vox` may still place it."""
+
+
 def read_vox_clip(path) -> Clip:
     """The models of the .vox file at `path`, placed by its scene graph, as one clip carrying each of its
     colours exactly (a palette entry per colour, which a paste maps into the target world's palette); the
@@ -269,7 +273,7 @@ def _clip_indices(scene: VoxScene, where) -> np.ndarray:
     lo, hi = _union(scene)
     shape, cells = tuple(b - a for a, b in zip(lo, hi)), _volume(lo, hi)
     if cells > MAX_CLIP_CELLS or shape[1] > WORLD_HEIGHT:
-        raise VoxFormatError(
+        raise ClipTooLargeError(
             f"{where}: the scene's box is {' × '.join(map(str, shape))} ({cells:,} cells): a clip is at most "
             f"{WORLD_HEIGHT} high and {MAX_CLIP_CELLS:,} cells, so it cannot be shown for pasting"
         )

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 import zstandard
 
+from tests.storage.sealing import reseal
 from tests.storage.test_world_file import HI, LO, assert_same_world, v1_world_file
 from voxedit.blocks import Palette, block_id
 from voxedit.storage import DamagedChunkError, WorldDocument, WorldFileError, open_document, open_world, save_world
@@ -71,7 +72,8 @@ def test_files_without_a_palette_open_with_the_built_in_one(tmp_path):
     path = tmp_path / "plain.voxw"
     save_world(world, path)
     connection = sqlite3.connect(path)
-    connection.execute("DELETE FROM meta WHERE key = 'palette'")  # a format-2 file from before palettes
+    connection.execute("DELETE FROM meta WHERE key IN ('palette', 'checksums', 'world_id', 'save_id')")
+    connection.execute("UPDATE meta SET value = '2' WHERE key = 'format'")  # a format-2 file from before palettes
     connection.commit()
     connection.close()
     back, document = open_document(path)
@@ -88,6 +90,7 @@ def test_ids_past_the_file_palette_are_damage(tmp_path):
     save_world(world, path)
     connection = sqlite3.connect(path)
     connection.execute("DELETE FROM meta WHERE key = 'palette'")
+    reseal(connection)  # forged whole, checksums and all: the chunks must still be caught
     connection.commit()
     connection.close()
     back = open_world(path)  # lazily: the damage is found when the chunk is read
@@ -120,6 +123,7 @@ def test_a_malformed_palette_is_refused(tmp_path, kind):
     save_world(painted_world(), path)
     connection = sqlite3.connect(path)
     connection.execute("UPDATE meta SET value = ? WHERE key = 'palette'", (json.dumps(BAD_PALETTES[kind]),))
+    reseal(connection)  # what is tested is the palette itself, not its checksum
     connection.commit()
     connection.close()
     with pytest.raises(WorldFileError, match="palette"):

@@ -34,6 +34,7 @@ from voxedit.bench.common import (
 )
 from voxedit.bench.core import core_rows
 from voxedit.bench.edit import edit_rows, palette_rows, selection_rows
+from voxedit.bench.formats import format_rows
 from voxedit.bench.render import CAVE_VIEW, LOW_VIEW, gpu_mesher_rows, occlusion_rows, render_rows
 from voxedit.bench.storage import lazy_open_rows, storage_rows
 from voxedit.bench.streaming import stored_render_rows, streaming_rows
@@ -45,6 +46,7 @@ __all__ = [
     "Row",
     "core_rows",
     "edit_rows",
+    "format_rows",
     "format_table",
     "gpu_mesher_rows",
     "hills_column",
@@ -76,6 +78,7 @@ def main(argv: list[str] | None = None) -> int:
     rows += palette_rows(repeat=5 if quick else 200, gpu=not args.no_render)
     rows += storage_rows(stored=500 if quick else 5000, edited=100 if quick else 1000)
     rows += lazy_open_rows(stored=10_000 if quick else 100_000, big=100_000 if quick else 1_000_000)
+    rows += format_rows()
     if not args.no_render:
         rows += _render_rows(quick)
     print(json.dumps([asdict(r) for r in rows], indent=1) if args.json else format_table(rows))

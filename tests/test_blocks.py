@@ -123,7 +123,7 @@ def test_lookups_of_unknown_entries_raise():
 
 def changes_of(palette):
     heard = []
-    palette.add_listener(heard.append)
+    palette.events.changed.connect(heard.append)
     return heard
 
 
@@ -230,7 +230,7 @@ def test_find_and_nearest():
 def test_a_removed_entry_frees_its_id_for_the_next_colour():
     palette = Palette()
     heard = []
-    palette.add_listener(heard.append)
+    palette.events.changed.connect(heard.append)
     red, green, blue = (palette.add(c) for c in ((200, 0, 0), (0, 200, 0), (0, 0, 200)))
     removed = palette.remove(green)
     assert removed.name == "#00c800" and green not in palette and "#00c800" not in palette
@@ -254,7 +254,7 @@ def test_restore_puts_entries_back_exactly_as_one_change():
     palette.update("red", color=(10, 10, 10), name="black")
     palette.remove(glow)
     heard = []
-    palette.add_listener(heard.append)
+    palette.events.changed.connect(heard.append)
     palette.restore(before)
     assert palette.blocks()[16:] == (before[red], before[glow]) and len(heard) == 1
     assert heard[0].emission == frozenset() and heard[0].added == {glow}

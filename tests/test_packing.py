@@ -3,8 +3,24 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from voxedit.meshing import LIT_QUAD_DTYPE
-from voxedit.packing import WORDS_PER_QUAD, flip_diagonal, pack_quads, unpack_quads
+from voxedit.packing import WORDS_PER_QUAD, flip_diagonal, pack_quads
 from voxedit.world import World
+
+
+def unpacked(packed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Lit quad records and flip flags read back from packed quads by the bit layout `voxedit.meshing.packing`
+    documents, as the vertex shader reads them."""
+    w0, w1, w2 = (packed[:, i].astype(np.int64) for i in range(3))
+    quads = np.zeros(len(packed), LIT_QUAD_DTYPE)
+    quads["x"], quads["y"], quads["z"] = w0 & 31, (w0 >> 5) & 31, (w0 >> 10) & 31
+    quads["face"] = (w0 >> 15) & 7
+    quads["du"], quads["dv"] = ((w0 >> 18) & 31) + 1, ((w0 >> 23) & 31) + 1
+    quads["block"] = w1 & 255
+    for i in range(4):
+        quads["ao"][:, i] = (w1 >> (8 + 2 * i)) & 3
+        quads["sun"][:, i] = (w2 >> (4 * i)) & 15
+        quads["blocklight"][:, i] = (w2 >> (16 + 4 * i)) & 15
+    return quads, ((w0 >> 28) & 1).astype(bool)
 
 
 @st.composite
@@ -26,7 +42,7 @@ def quads(draw):
 def test_pack_round_trip(q):
     packed = pack_quads(q)
     assert packed.shape == (len(q), WORDS_PER_QUAD) and packed.dtype == np.uint32
-    back, flip = unpack_quads(packed)
+    back, flip = unpacked(packed)
     np.testing.assert_array_equal(back, q)
     np.testing.assert_array_equal(flip, flip_diagonal(q["ao"]))
 
@@ -45,5 +61,5 @@ def test_packs_a_real_chunk_mesh():
     world = World()
     world.set_region((0, 0, 0), np.random.default_rng(1).integers(0, 3, (32, 8, 32)).astype(np.uint8))
     mesh = world.mesh_chunk(0, 0, 0)
-    back, _ = unpack_quads(pack_quads(mesh))
+    back, _ = unpacked(pack_quads(mesh))
     np.testing.assert_array_equal(back, mesh)

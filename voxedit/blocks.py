@@ -9,23 +9,24 @@ never see `Block` objects: they read a palette's flat lookup tables
 palette replaces whole on every change, so a worker holding one snapshot
 never sees it move under it.
 
-A palette tells its listeners what changed (a `PaletteChange`): a colour
-only, which the renderer shows by rewriting its palette buffer, or the
-opacity, emission or blended pass of an entry, which changes light and
-meshes wherever that id is used.
+A palette tells what changed (a `PaletteChange`) through its psygnal signal
+`palette.events.changed`: a colour only, which the renderer shows by
+rewriting its palette buffer, or the opacity, emission or see-through pass
+of an entry, which changes light and meshes wherever that id is used.
 
-The module-level names (`BUILTIN`, `OPAQUE`, `EMISSION`, `ALPHA`, `block_id`,
-`get_block`) describe the built-in palette, for code that has no world: the
-terrain generator, the demo, far terrain.
+The module-level names (`BUILTIN`, `OPAQUE`, `EMISSION`, `ALPHA`,
+`SEE_THROUGH`, `block_id`, `get_block`) describe the built-in palette, for
+code that has no world: the terrain generator, the demo, far terrain.
 """
 
 from __future__ import annotations
 
 import re
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, replace
 
 import numpy as np
+from psygnal import Signal, SignalGroup
 
 MAX_BLOCKS = 256
 MAX_LIGHT = 15
@@ -103,14 +104,17 @@ class PaletteTables:
     entries, and the mesher can test a voxel against that short list
     instead of looking each one up. `emission` is the block light an id
     gives off, `colors` its RGB bytes, `alpha` its display opacity (1 for
-    unused ids), `count` how many ids are in use, `free_ids` the ids below
-    the highest in use that have no entry (removed ones).
+    unused ids), `see_through` whether it is drawn in the see-through pass
+    (`Block.see_through`: the one place that rule is written), `count` how
+    many ids are in use, `free_ids` the ids below the highest in use that
+    have no entry (removed ones).
     """
 
     opaque: np.ndarray
     emission: np.ndarray
     colors: np.ndarray
     alpha: np.ndarray
+    see_through: np.ndarray
     count: int
     free_ids: np.ndarray
 
@@ -120,18 +124,20 @@ class PaletteTables:
         emission = np.zeros(MAX_BLOCKS, np.uint8)
         colors = np.zeros((MAX_BLOCKS, 3), np.uint8)
         alpha = np.ones(MAX_BLOCKS, np.float32)
+        see_through = np.zeros(MAX_BLOCKS, bool)
         used = np.zeros(MAX_BLOCKS, bool)
         for block in blocks:
             opaque[block.id] = block.opaque
             emission[block.id] = block.emission
             colors[block.id] = block.color
             alpha[block.id] = block.alpha
+            see_through[block.id] = block.see_through
             used[block.id] = True
         bound = int(np.flatnonzero(used).max()) + 1 if used.any() else 0
         free_ids = np.flatnonzero(~used[:bound]).astype(np.uint8)
-        for table in (opaque, emission, colors, alpha, free_ids):
+        for table in (opaque, emission, colors, alpha, see_through, free_ids):
             table.flags.writeable = False
-        return cls(opaque, emission, colors, alpha, int(used.sum()), free_ids)
+        return cls(opaque, emission, colors, alpha, see_through, int(used.sum()), free_ids)
 
 
 @dataclass(frozen=True, eq=False)
@@ -194,7 +200,10 @@ class PaletteChange:
         return not (self.relight or self.remesh)
 
 
-PaletteListener = Callable[[PaletteChange], None]
+class PaletteEvents(SignalGroup):
+    """A palette's signal: `changed` carries the PaletteChange of each change, after `tables` is replaced."""
+
+    changed = Signal(PaletteChange)
 
 
 class Palette:
@@ -206,7 +215,7 @@ class Palette:
     removed once no voxel holds it (`remove`): its id becomes free, and
     the next `add` takes the lowest free id, so a palette never runs out
     of ids it does not use. A change replaces `tables` with new arrays,
-    bumps `revision` and tells the listeners.
+    bumps `revision` and emits `events.changed`.
     """
 
     def __init__(self, blocks: Iterable[Block | None] | None = None):
@@ -228,7 +237,7 @@ class Palette:
             if block.name in self._by_name:
                 raise ValueError(f"the palette names two entries {block.name!r}")
             self._by_name[block.name] = block
-        self._listeners: list[PaletteListener] = []
+        self.events = PaletteEvents()
         self._locked = False
         self.revision = 0
         self._refresh()
@@ -445,14 +454,6 @@ class Palette:
         while self._blocks[-1] is None:
             self._blocks.pop()
 
-    # --------------------------------------------------------------- listeners
-    def add_listener(self, listener: PaletteListener) -> None:
-        """Call `listener(change)` with a PaletteChange after each change."""
-        self._listeners.append(listener)
-
-    def remove_listener(self, listener: PaletteListener) -> None:
-        self._listeners.remove(listener)
-
     # ------------------------------------------------------------------- files
     def to_records(self) -> list[dict]:
         """The entries as JSON-ready records (`Block.to_record`), in id order, None for a free id: what a
@@ -483,9 +484,7 @@ class Palette:
     def _changed(self, before: dict, after: dict) -> None:
         self._refresh()
         self.revision += 1
-        change = PaletteChange(before, after)
-        for listener in list(self._listeners):
-            listener(change)
+        self.events.changed.emit(PaletteChange(before, after))
 
     def _refresh(self) -> None:
         self._tables = tables = PaletteTables.of(self._entries())
@@ -578,10 +577,11 @@ BUILTIN._locked = True
 
 #: the built-in palette's tables (read-only): OPAQUE[id] is 1 where that block is opaque, and unused ids
 #: count as opaque (see PaletteTables); EMISSION[id] is its block light, ALPHA[id] its display opacity
-#: (1 for all but blended blocks such as water)
+#: (1 for all but see-through blocks such as water), SEE_THROUGH[id] whether it is drawn in the see-through pass
 OPAQUE = BUILTIN.opaque
 EMISSION = BUILTIN.emission
 ALPHA = BUILTIN.alpha
+SEE_THROUGH = BUILTIN.tables.see_through
 
 
 def block_id(name: str) -> int:
@@ -594,7 +594,6 @@ def get_block(key: int | str) -> Block:
     return BUILTIN[key]
 
 
-
 __all__ = [
     "ALPHA",
     "BUILTIN",
@@ -602,6 +601,7 @@ __all__ = [
     "MAX_BLOCKS",
     "MAX_LIGHT",
     "OPAQUE",
+    "SEE_THROUGH",
     "Block",
     "Palette",
     "PaletteChange",

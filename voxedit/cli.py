@@ -142,7 +142,7 @@ def _render(args) -> int:
         camera = Camera(**{**vars(camera), **dict(zip(("x", "y", "z", "yaw", "pitch"), args.camera))})
     r = args.radius * 32
     world = session.world
-    world.ensure_columns((int(camera.x) - r, 0, int(camera.z) - r), (int(camera.x) + r, 1, int(camera.z) + r))
+    world.columns.ensure((int(camera.x) - r, 0, int(camera.z) - r), (int(camera.x) + r, 1, int(camera.z) + r))
     session.view.render = replace(
         session.view.render,
         ao=not args.no_ao,
@@ -157,8 +157,9 @@ def _render(args) -> int:
     except NoAdapterError as error:
         print(f"voxedit render: {error}", file=sys.stderr)
         return 1
-    session.set_mesher(args.mesher)
-    session.attach_renderer(offscreen.renderer)
+    session.feed.set_mesher(args.mesher)
+    session.feed.attach(offscreen.renderer)
+    session.feed.gpu_queue.run()  # every chunk waiting for the GPU mesher, before the one frame
     image, stats = offscreen.render(camera, args.size, session.view.render, memory=world.memory_stats(), time=args.time)
     Image.fromarray(image[:, :, :3]).save(args.out)
     if args.stats:

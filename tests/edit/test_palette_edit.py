@@ -12,6 +12,7 @@ from voxedit.edit import History, add_colour, remove_colour, update_colour
 from voxedit.storage import DamagedChunkError, WorldDocument, open_world, save_world
 from voxedit.terrain import TerrainGenerator
 from voxedit.world import World
+from voxedit.world.palette_effects import chunks_using
 
 from ..world.test_palette import assert_light_matches_reference, scene
 
@@ -89,7 +90,7 @@ def test_chunks_using_finds_a_colour_in_chunks_still_in_the_file(tmp_path):
     save_world(world, tmp_path / "w.voxw", document=document)
     lazy = open_world(tmp_path / "w.voxw")
     assert lazy.memory_stats()["chunks"] == 0
-    assert lazy.chunks_using({red}) == {(2, 1, -3)} and lazy.memory_stats()["chunks"] == 0  # read, not kept
+    assert chunks_using(lazy, {red}) == {(2, 1, -3)} and lazy.memory_stats()["chunks"] == 0  # read, not kept
     history = History(lazy)
     history.push(remove_colour(lazy, red, "dirt"), "Delete colour")
     assert lazy.get_voxel(70, 40, -70) == block_id("dirt")
@@ -103,13 +104,13 @@ def test_chunks_using_finds_a_colour_in_a_generated_world_s_columns_not_made_yet
     world.set_voxel(5, 200, 5, red)
     save_world(world, tmp_path / "g.voxw", document=document)
     back = open_world(tmp_path / "g.voxw")
-    back.column_maker = Maker(back)  # as while a streamer brings the columns in
-    assert not back.is_generated(0, 0)
-    assert back.chunks_using({red}) == {(0, 6, 0)}
+    back.columns.maker = Maker(back)  # as while a streamer brings the columns in
+    assert not back.columns.is_generated(0, 0)
+    assert chunks_using(back, {red}) == {(0, 6, 0)}
     remove_colour(back, red, "snow")
     assert back.get_voxel(5, 200, 5) == block_id("snow") and red not in back.palette
-    back.column_maker = None
-    back.ensure_columns((0, 0, 0), (64, 1, 64))
+    back.columns.maker = None
+    back.columns.ensure((0, 0, 0), (64, 1, 64))
     assert not back.palette.holds_unknown(back.get_region((0, 0, 0), (64, 256, 64)))
 
 
@@ -120,7 +121,7 @@ class Maker:
         self.world = world
 
     def make_now(self, cx, cz):
-        self.world.install_column(cx, cz, self.world.generator.column(cx, cz))
+        self.world.columns.install(cx, cz, self.world.generator.column(cx, cz))
 
 
 def test_a_damaged_chunk_found_while_searching_is_skipped(tmp_path):
@@ -134,7 +135,7 @@ def test_a_damaged_chunk_found_while_searching_is_skipped(tmp_path):
     connection.commit()
     connection.close()
     back = open_world(tmp_path / "w.voxw", skip_damaged=True)
-    assert back.chunks_using({red}) == {(0, 1, 0)} and back.damaged_chunks == [(2, 1, 0)]
+    assert chunks_using(back, {red}) == {(0, 1, 0)} and back.damaged_chunks == [(2, 1, 0)]
 
 
 def test_searching_a_big_file_reads_it_in_one_pass_and_skips_damage(tmp_path):
@@ -156,7 +157,7 @@ def test_searching_a_big_file_reads_it_in_one_pass_and_skips_damage(tmp_path):
     back = open_world(tmp_path / "w.voxw", skip_damaged=True)
     assert len(back.chunk_keys()) > 256
     # the damaged blocks are found; the damaged light is not looked at here, and is found when read
-    assert back.chunks_using({red}) == holding and back.damaged_chunks == [(8, 1, 8)]
+    assert chunks_using(back, {red}) == holding and back.damaged_chunks == [(8, 1, 8)]
     assert back.memory_stats()["chunks"] == 0
     assert back.get_voxel(32 * 3 + 5, 33, 32 * 4 + 5) == 0 and back.damaged_chunks == [(8, 1, 8), (3, 1, 4)]
 

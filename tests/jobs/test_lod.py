@@ -5,7 +5,6 @@ import numpy as np
 from voxedit.blocks import block_id
 from voxedit.jobs.lod import LOD_SCALE, build_lod_meshes, sky_light
 from voxedit.kernels.meshing import padded_shape
-from voxedit.packing import unpack_quads
 from voxedit.terrain import TerrainGenerator
 from voxedit.world import CHUNK_SIZE
 
@@ -41,13 +40,12 @@ def test_tiles_are_lit_by_their_heights_not_full_sun():
     """Top faces open to the sky are in full sun; side walls facing into higher ground beside the tile are
     dark (as that ground is in the detailed world)."""
     generator = TerrainGenerator(seed=1)
-    quads = np.concatenate(
-        [
-            unpack_quads(np.concatenate([m.mesh.opaque, m.mesh.translucent]))[0]
-            for m in build_lod_meshes(generator, *TILE)
-        ]
+    packed = np.concatenate(
+        [q for m in build_lod_meshes(generator, *TILE) for q in (m.mesh.opaque, m.mesh.translucent)]
     )
-    tops = quads[quads["face"] == 2]
-    assert (tops["sun"] == 15).mean() > 0.95
-    walls = quads[(quads["face"] < 2) | (quads["face"] > 3)]
-    assert (walls["sun"] == 0).any() and (walls["sun"] == 15).any()
+    face = (packed[:, 0] >> 15) & 7  # the bit layout of `voxedit.meshing.packing`
+    sun = np.stack([(packed[:, 2] >> (4 * corner)) & 15 for corner in range(4)], axis=1)
+    tops = sun[face == 2]
+    assert (tops == 15).mean() > 0.95
+    walls = sun[(face < 2) | (face > 3)]
+    assert (walls == 0).any() and (walls == 15).any()

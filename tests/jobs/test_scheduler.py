@@ -15,7 +15,7 @@ from .helpers import DeferredExecutor
 def test_a_change_is_delivered_as_one_batch():
     world = World()
     batches = []
-    MeshScheduler(world, SyncExecutor(), batches.append)
+    _scheduler = MeshScheduler(world, SyncExecutor(), batches.append)  # held here: a world keeps no subscriber alive
     changed = world.set_voxel(31, 40, 31, "stone")
     assert len(batches) == 1 and set(batches[0]) == changed
     own = batches[0][(0, 1, 0)].mesh
@@ -25,7 +25,7 @@ def test_a_change_is_delivered_as_one_batch():
 def test_water_goes_to_the_blended_pass():
     world = World()
     batches = []
-    MeshScheduler(world, SyncExecutor(), batches.append)
+    _scheduler = MeshScheduler(world, SyncExecutor(), batches.append)  # held here: a world keeps no subscriber alive
     world.set_region((0, 0, 0), np.full((2, 1, 1), block_id("water"), np.uint8))
     mesh = batches[-1][(0, 0, 0)].mesh
     assert len(mesh.opaque) == 0 and len(mesh.translucent) == 6
@@ -97,7 +97,7 @@ def test_an_air_chunk_gets_an_empty_mesh_without_a_job():
     world = World()
     executor = DeferredExecutor()
     batches = []
-    MeshScheduler(world, executor, batches.append)
+    _scheduler = MeshScheduler(world, executor, batches.append)  # held here: a world keeps no subscriber alive
     world.set_voxel(31, 5, 5, "stone")  # chunk (0, 0, 0); its neighbour (1, 0, 0) stays air
     assert len(executor.queue) == 1  # one job: the stone's chunk; every other key is air
     executor.run_all()
@@ -122,7 +122,8 @@ def test_a_failed_job_is_retried_once(monkeypatch):
     world = World()
     world.set_voxel(5, 5, 5, "stone")
     batches = []
-    MeshScheduler(world, SyncExecutor(), batches.append).request([(0, 0, 0)])
+    scheduler = MeshScheduler(world, SyncExecutor(), batches.append)
+    scheduler.request([(0, 0, 0)])
     failing_mesher(monkeypatch, (0, 0, 0), failures=1)
     world.set_voxel(6, 5, 5, "stone")
     assert len(batches[-1][(0, 0, 0)].mesh.opaque) == 6  # the second try gave the new mesh

@@ -4,6 +4,7 @@ import numpy as np
 
 from voxedit.blocks import block_id
 from voxedit.jobs import ColumnStreamer, SyncExecutor
+from voxedit.storage import WorldDocument, open_world, save_world
 from voxedit.terrain import TerrainGenerator
 from voxedit.world import World
 
@@ -26,11 +27,11 @@ def test_loads_everything_within_the_distance_nearest_first():
     world = World(generator=GEN)
     order = []
     streamer = ColumnStreamer(world, SyncExecutor(), distance=2)
-    world.add_listener(lambda change: order.append(min(change.remesh)))
+    world.events.changed.connect(lambda change: order.append(min(change.remesh)))
     stream_until_loaded(streamer, 16, 16)
     assert streamer.loaded_fraction == 1.0
-    assert {(0, 0), (2, 0), (0, -2), (1, 1)} <= set(world.generated_columns())
-    assert not world.is_generated(3, 0)
+    assert {(0, 0), (2, 0), (0, -2), (1, 1)} <= set(world.columns.generated())
+    assert not world.columns.is_generated(3, 0)
 
 
 def test_streamed_world_equals_generating_on_demand():
@@ -51,22 +52,31 @@ def test_moving_away_drops_far_columns_and_coming_back_restores_them():
     stream_until_loaded(streamer, 16, 16)
     before = world.get_light_region((-16, 0, -16), (48, 256, 48))
     stream_until_loaded(streamer, 16 + 32 * 8, 16)
-    assert not world.is_generated(0, 0) and (0, 0, 0) in dropped
+    assert not world.columns.is_generated(0, 0) and (0, 0, 0) in dropped
     stream_until_loaded(streamer, 16, 16)
     after = world.get_light_region((-16, 0, -16), (48, 256, 48))
     for a, b in zip(before, after):
         np.testing.assert_array_equal(a, b)
 
 
-def test_edited_columns_and_columns_with_stored_edits_are_never_dropped():
+def _with_a_stored_edit(tmp_path, lo, blocks) -> World:
+    """A generated world opened from a file that keeps one edit (`blocks` at `lo`), its column not made yet."""
     world = World(generator=GEN)
-    world.set_override((3, 6, 0), np.full((32, 32, 32), block_id("brick"), np.uint8))  # read from a file
+    document = WorldDocument()
+    document.follow(world)
+    world.set_region(lo, blocks)
+    save_world(world, tmp_path / "edited.voxw", document=document)
+    return open_world(tmp_path / "edited.voxw")
+
+
+def test_edited_columns_and_columns_with_stored_edits_are_never_dropped(tmp_path):
+    world = _with_a_stored_edit(tmp_path, (96, 192, 0), np.full((32, 32, 32), block_id("brick"), np.uint8))
     streamer = ColumnStreamer(world, SyncExecutor(), distance=3)
     stream_until_loaded(streamer, 16, 16)
     world.set_voxel(33, 250, 1, "glowstone")  # column (1, 0), edited
     stream_until_loaded(streamer, 16 + 32 * 10, 16)
-    assert world.is_generated(1, 0) and world.is_generated(3, 0)
-    assert not world.is_generated(0, 0)  # made from the seed alone: dropped
+    assert world.columns.is_generated(1, 0) and world.columns.is_generated(3, 0)
+    assert not world.columns.is_generated(0, 0)  # made from the seed alone: dropped
     assert world.get_voxel(33, 250, 1) == block_id("glowstone") and world.get_voxel(100, 200, 5) == block_id("brick")
 
 
@@ -95,16 +105,16 @@ def test_a_result_whose_window_changed_is_thrown_away_and_redone():
     executor.run_next()  # generated; now the light job is queued with a snapshot
     world.set_voxel(40, 200, 10, "stone")  # an edit in its light window, next door, lands meanwhile
     executor.run_all()
-    assert not world.is_generated(0, 0)  # stale: dropped
+    assert not world.columns.is_generated(0, 0)  # stale: dropped
     stream_until_loaded(streamer, 16, 16)
-    assert world.is_generated(0, 0)
+    assert world.columns.is_generated(0, 0)
 
 
 def test_an_edit_ahead_of_the_stream_is_kept_when_its_column_arrives():
     world = World(generator=GEN)
     streamer = ColumnStreamer(world, DeferredExecutor(), distance=1)
     streamer.update(16, 16)  # the streamer now owns generation; column (1, 0) is queued, not made
-    assert not world.is_generated(1, 0)
+    assert not world.columns.is_generated(1, 0)
     world.set_voxel(40, 250, 8, "glowstone")
     stream_until_loaded(streamer, 16, 16)
     assert world.get_voxel(40, 250, 8) == block_id("glowstone")
@@ -130,7 +140,7 @@ def test_far_terrain_covers_the_ring_beyond_the_detail_without_gaps():
         for i in range(LOD_SCALE)
         for j in range(LOD_SCALE)
     }
-    detailed = set(world.generated_columns())
+    detailed = set(world.columns.generated())
     # every column within 5 chunks is drawn: in detail or coarse, and the two never overlap once loaded
     around = {(x, z) for x in range(-5, 6) for z in range(-5, 6) if x * x + z * z <= 25}
     assert around <= covered | detailed

@@ -72,7 +72,7 @@ def test_connectivity_matches_the_reference(cells):
 
 def test_terrain_chunks_match_the_reference():
     world = World(generator=TerrainGenerator(seed=1))
-    world.ensure_columns((0, 0, 0), (32, 1, 32))
+    world.columns.ensure((0, 0, 0), (32, 1, 32))
     for cy in range(4):
         blocks, _ = world.padded_chunk(0, cy, 0)
         assert chunk_connectivity(blocks) == connectivity_reference(blocks[1:33, 1:33, 1:33], OPAQUE)

@@ -26,5 +26,5 @@ def showing(world):
 
     offscreen = OffscreenRenderer()
     offscreen.session = EditorSession(world)
-    offscreen.session.attach_renderer(offscreen.renderer)
+    offscreen.session.feed.attach(offscreen.renderer)
     return offscreen

@@ -264,8 +264,8 @@ def lit_records(packed: np.ndarray) -> np.ndarray:
 
 @pytest.mark.parametrize("key", [(0, 1, 0), (1, 0, -1), (-1, 1, 1)])
 def test_light_matches_the_cpu_mesher_on_world_chunks(key):
-    """Each corner's smooth light from the chunk's padded light, as mesh_packed gives it (torches included)."""
-    from voxedit.packing import mesh_packed
+    """Each corner's smooth light from the chunk's padded light, as `mesh` gives it (torches included)."""
+    from voxedit.meshing import Snapshot, mesh
 
     world = hills_world(radius=1)
     world.set_voxel(5, 45, 5, "torch")
@@ -273,7 +273,7 @@ def test_light_matches_the_cpu_mesher_on_world_chunks(key):
     blocks, light = world.padded_chunk(*key)
     mesher = shared_mesher()
     packed = mesher.read_quads(mesher.mesh_padded(blocks, 32, light))
-    cpu = mesh_packed(blocks, light, "culled")
+    cpu = mesh(Snapshot(blocks, light), "culled")
     np.testing.assert_array_equal(lit_records(packed), lit_records(np.concatenate([cpu.opaque, cpu.translucent])))
 
 

@@ -24,7 +24,7 @@ OFF = replace(ON, occlusion_culling=False)
 @pytest.fixture(scope="module")
 def caves():
     world = World(generator=TerrainGenerator(seed=1))
-    world.ensure_columns((84 - 96, 0, -20 - 96), (84 + 96, 1, -20 + 96))
+    world.columns.ensure((84 - 96, 0, -20 - 96), (84 + 96, 1, -20 + 96))
     offscreen = showing(world)
     yield offscreen
     offscreen.session.close()
@@ -87,7 +87,7 @@ def test_solid_rock_blocks_the_walk_though_it_draws_nothing():
     null = NullRenderer()
     from voxedit.session import EditorSession
 
-    EditorSession(world).attach_renderer(null)
+    EditorSession(world).feed.attach(null)
     assert (0, 1, 1) not in null.entries and null.visibility._sets[(0, 1, 1)] == 0  # no quads, but it blocks
     camera = Camera(x=16, y=48, z=-10, yaw=180, pitch=0)  # looking along +z at the rock's face
     walked, frustum_only = null.draw(None, camera, ON), null.draw(None, camera, OFF)
@@ -97,7 +97,7 @@ def test_solid_rock_blocks_the_walk_though_it_draws_nothing():
 
 def test_the_null_renderer_walks_as_the_renderer_does(caves):
     null = NullRenderer(SIZE)
-    caves.session.attach_renderer(null)
+    caves.session.feed.attach(null)
     for camera in (CAVE, *cameras(caves.session.world, 4, seed=3)):
         _, real = caves.render(camera, SIZE, ON)
         counted = null.draw(None, camera, ON)

@@ -142,7 +142,7 @@ def test_pick_finds_the_surface_under_a_pixel():
 
 def test_the_null_renderer_counts_a_frame_as_the_renderer_does(hills):
     null = NullRenderer(SIZE)
-    hills.session.attach_renderer(null)
+    hills.session.feed.attach(null)
     camera = Camera(x=16, y=70, z=40, yaw=0, pitch=-10, fov=60)
     _, real = hills.render(camera, SIZE)
     counted = null.draw(None, camera, RenderSettings())

@@ -42,7 +42,7 @@ def test_isolated_bright_counts_single_pixels_only():
 def generated(seed: int, camera: Camera, radius: int = 4):
     world = World(generator=TerrainGenerator(seed=seed))
     r = radius * 32
-    world.ensure_columns((int(camera.x) - r, 0, int(camera.z) - r), (int(camera.x) + r, 1, int(camera.z) + r))
+    world.columns.ensure((int(camera.x) - r, 0, int(camera.z) - r), (int(camera.x) + r, 1, int(camera.z) + r))
     return showing(world)
 
 
@@ -78,7 +78,7 @@ def test_see_through_seams_blend_once():
     camera = Camera(x=20, y=40, z=48, yaw=0, pitch=-55)
     images = []
     for method in ("greedy", "culled"):
-        offscreen.session.set_mesh_method(method)
+        offscreen.session.feed.set_mesh_method(method)
         image, _ = offscreen.render(camera, (320, 200), RenderSettings(ao=False, fog_chunks=64))
         images.append(image[:, :, :3].astype(int))
     different = np.abs(images[0] - images[1]).sum(axis=2) > 30

@@ -41,7 +41,7 @@ else:
     s.apply(Brush("cube", 0, "add", "torch"), (70, 20, 70))
     s.apply(Brush("sphere", 3, "remove"), (10, 40, 10))
     box = (-32, 0, -32), (128, 256, 128)
-assert s.autosave() is not None
+assert s.files.autosave() is not None
 sun, block = world.get_light_region(*box)
 np.savez(out, blocks=world.get_region(*box), sun=sun, block=block, lo=box[0], hi=box[1])
 sys.stdout.flush()
@@ -77,17 +77,17 @@ from voxedit.session import EditorSession
 
 path, data_dir, steps = sys.argv[1], sys.argv[2], json.loads(sys.argv[3])
 s = EditorSession.open(path, data_dir=data_dir)
-pending = s.pending_recovery()
+pending = s.files.pending_recovery()
 print(json.dumps(str(pending) if pending else None), flush=True)
 for step, *args in steps:
     if step == "recover":
-        s.recover()
+        s.files.recover()
     elif step == "decline":
-        s.discard_recovery()
+        s.files.discard_recovery()
     elif step == "add":
         s.apply(Brush("cube", 0, "add", "stone"), tuple(args))
     elif step == "autosave":
-        s.autosave()
+        s.files.autosave()
     elif step == "save":
         s.save()
     elif step == "kill":

@@ -181,8 +181,8 @@ def test_a_renderer_attached_twice_hears_each_palette_change_once_and_checks_its
     session, renderer, writes = EditorSession(World()), NullRenderer(), []
     real = renderer.set_palette
     renderer.set_palette = lambda colors: (writes.append(1), real(colors))
-    session.attach_renderer(renderer)
-    session.attach_renderer(renderer)
+    session.feed.attach(renderer)
+    session.feed.attach(renderer)
     writes.clear()
     red = session.colours.add((250, 0, 0))
     assert writes == [1] and renderer.palette[red].tolist() == pytest.approx([250 / 255, 0, 0, 1])

@@ -33,7 +33,7 @@ def slab_file(tmp_path):
     world = World()
     for cx in range(SIDE):
         for cz in range(SIDE):
-            world.load_chunk((cx, 0, cz), blocks, light)
+            world.grid.load((cx, 0, cz), blocks, light)
     path = tmp_path / "slab.voxw"
     save_world(world, path)
     return path
@@ -45,16 +45,16 @@ def camera_over(cx, cz) -> Camera:
 
 def test_only_the_stored_chunks_near_the_camera_are_meshed_and_far_ones_dropped(slab_file):
     s = EditorSession.open(slab_file)
-    s.set_render_distance(3)
+    s.view.render_distance = 3
     s.view.camera = camera_over(4, 4)
     assert s.world.memory_stats()["chunks"] == 0
     renderer = NullRenderer()
-    s.attach_renderer(renderer)
+    s.feed.attach(renderer)
     assert set(renderer.meshes) == near((4, 4), 3)
     assert s.world.memory_stats()["chunks"] < SIDE * SIDE / 2  # the shown chunks and their neighbours
     s.view.camera = camera_over(11, 11)
     for _ in range(3):
-        s.update_streaming()
+        s.feed.update()
     assert set(renderer.meshes) == near((11, 11), 3)
     s.apply(Brush("cube", 0, "add", "stone"), (11 * 32 + 5, 16, 11 * 32 + 5))  # edits are meshed as always
     assert renderer.meshes[(11, 0, 11)].quads > 0
@@ -64,20 +64,21 @@ def test_only_the_stored_chunks_near_the_camera_are_meshed_and_far_ones_dropped(
 def test_clean_chunks_are_kept_within_the_memory_budget_and_edited_ones_until_saved(slab_file):
     s = EditorSession.open(slab_file)
     s.apply_preferences(Preferences(memory_budget_mib=64, render_distance=4))
-    s.memory_budget = 1 << 20  # below the preference's range, so that 16 chunks fill it
+    s.feed.memory_budget = 1 << 20  # below the preference's range, so that 16 chunks fill it
     s.view.camera = camera_over(8, 8)
-    s.attach_renderer(NullRenderer())
+    s.feed.attach(NullRenderer())
     edited = (8 * 32 + 3, 16, 8 * 32 + 3)
     s.apply(Brush("cube", 0, "add", "glowstone"), edited)
-    s.update_streaming()
+    s.feed.update()
     unsaved = s.document.unsaved
-    in_memory = [k for k in s.world.chunk_keys() if s.world.loaded_chunk(k) is not None]
-    held = [k for k in in_memory if k not in unsaved and s.world.loaded_chunk(k).nbytes]
-    assert sum(s.world.loaded_chunk(k).nbytes for k in held) <= 1 << 20
-    assert all(s.world.loaded_chunk(k) is not None for k in unsaved)  # edited: kept until saved
+    loaded = s.world.grid.chunks
+    in_memory = [k for k in s.world.chunk_keys() if k in loaded]
+    held = [k for k in in_memory if k not in unsaved and loaded[k].nbytes]
+    assert sum(loaded[k].nbytes for k in held) <= 1 << 20
+    assert all(k in loaded for k in unsaved)  # edited: kept until saved
     assert s.world.get_voxel(*edited) == block_id("glowstone") and s.world.get_voxel(0, 3, 0) == STONE
     s.save()
-    s.update_streaming()
+    s.feed.update()
     assert s.world.memory_stats()["bytes"] <= 1 << 20
     assert s.world.get_voxel(*edited) == block_id("glowstone")
     s.close()
@@ -91,9 +92,9 @@ def test_a_damaged_chunk_is_told_of_when_it_is_read_and_reads_as_missing(slab_fi
     s = EditorSession.open(slab_file)
     said = []
     s.events.message.connect(said.append)
-    s.set_render_distance(2)
+    s.view.render_distance = 2
     s.view.camera = camera_over(4, 4)
-    s.attach_renderer(NullRenderer())
+    s.feed.attach(NullRenderer())
     assert s.world.damaged_chunks == [(4, 0, 5)] and s.world.get_voxel(4 * 32, 3, 5 * 32) == 0
     assert len(said) == 1 and "chunk (4, 0, 5) is damaged" in said[0] and "reads as missing" in said[0]
     s.close()

@@ -30,11 +30,11 @@ def plain_world_file(path) -> None:
 
 def recover_save_and_close(session: EditorSession, path=None) -> None:
     """What a person does after the restart: take the offered recovery, save, close the editor."""
-    assert session.recovery_path().exists()
-    session.recover()
+    assert session.files.recovery_path().exists()
+    session.files.recover()
     assert session.modified
     session.save(path)
-    session.discard_recovery()  # the window does so on closing, once nothing is unsaved
+    session.files.discard_recovery()  # the window does so on closing, once nothing is unsaved
     session.close()
 
 
@@ -44,7 +44,7 @@ def test_a_generated_world_is_recovered_saved_and_reopened_as_the_crashed_editor
     crashed = crash_after_autosave("generated", tmp_path, path)
     restarted = EditorSession.open(path, data_dir=tmp_path)
     recover_save_and_close(restarted)
-    assert not restarted.recovery_path().exists()
+    assert not restarted.files.recovery_path().exists()
     assert_world_has(open_world(path), crashed)
 
 
@@ -86,7 +86,7 @@ def interrupted_editor(path, data_dir, at):
     """A session that puts a stone at `at`, autosaves and ends keeping its recovery (a second Ctrl+C)."""
     session = EditorSession.open(path, data_dir=data_dir)
     session.apply(Brush("cube", 0, "add", "stone"), at)
-    recovery = session.autosave()
+    recovery = session.files.autosave()
     session.close()
     return recovery
 
@@ -96,12 +96,12 @@ def test_an_autosave_says_whose_work_it_is_and_which_save_it_was_based_on(tmp_pa
     small_world_file(path)
     session = EditorSession.open(path, data_dir=tmp_path)
     session.apply(Brush("cube", 0, "add", "stone"), A)
-    record = read_record(session.autosave())
+    record = read_record(session.files.autosave())
     assert record == {"session": session.session_id, "based_on": read_file_ids(path)[1], "path": str(path)}
     assert record["based_on"] is not None
     untitled = EditorSession(World(), data_dir=tmp_path / "data")
     untitled.apply(Brush("cube", 0, "add", "stone"), A)
-    assert read_record(untitled.autosave()) == {"session": untitled.session_id, "based_on": None, "path": None}
+    assert read_record(untitled.files.autosave()) == {"session": untitled.session_id, "based_on": None, "path": None}
     assert untitled.session_id != session.session_id
 
 
@@ -110,8 +110,8 @@ def test_the_next_session_on_a_world_is_offered_what_an_interrupted_one_left(tmp
     small_world_file(path)
     recovery = interrupted_editor(path, tmp_path, A)
     later = EditorSession.open(path, data_dir=tmp_path)
-    assert later.pending_recovery() == recovery
-    later.recover()
+    assert later.files.pending_recovery() == recovery
+    later.files.recover()
     assert stones(later.world) == {A} and later.modified
     later.save()
     assert not recovery.exists() and stones(open_world(path)) == {A}
@@ -130,7 +130,7 @@ def test_a_recovery_older_than_its_file_is_set_aside_and_not_offered(tmp_path):
     later = EditorSession.open(path, data_dir=tmp_path)
     messages = []
     later.events.message.connect(messages.append)
-    assert later.pending_recovery() is None
+    assert later.files.pending_recovery() is None
     assert not recovery.exists() and stones(later.world) == {B}
     aside = tmp_path / "w.voxw.recovery-stale-1"
     assert stones(open_world(aside)) == {A}  # nothing lost
@@ -143,9 +143,9 @@ def test_a_session_is_never_offered_its_own_autosave(tmp_path):
     small_world_file(path)
     session = EditorSession.open(path, data_dir=tmp_path)
     session.apply(Brush("cube", 0, "add", "stone"), A)
-    session.autosave()
-    session.open_file(path)
-    assert session.pending_recovery() is None
+    session.files.autosave()
+    session.files.open(path)
+    assert session.files.pending_recovery() is None
     assert stones(open_world(tmp_path / "w.voxw.recovery-stale-1")) == {A}
 
 
@@ -153,14 +153,14 @@ def test_the_untitled_worlds_recovery_is_offered_to_the_next_untitled_session_on
     data = tmp_path / "data"
     first = EditorSession(World(), data_dir=data)
     first.apply(Brush("cube", 0, "add", "stone"), A)
-    recovery = first.autosave()
-    assert first.pending_recovery() is None and not recovery.exists()  # its own: set aside
-    first.autosave()
-    assert EditorSession(World(), data_dir=data).pending_recovery() == recovery
+    recovery = first.files.autosave()
+    assert first.files.pending_recovery() is None and not recovery.exists()  # its own: set aside
+    first.files.autosave()
+    assert EditorSession(World(), data_dir=data).files.pending_recovery() == recovery
     path = tmp_path / "w.voxw"
     small_world_file(path)
     moved = recovery.rename(tmp_path / "w.voxw.recovery")  # an untitled world's work is no work on a file
-    assert EditorSession.open(path, data_dir=data).pending_recovery() is None and not moved.exists()
+    assert EditorSession.open(path, data_dir=data).files.pending_recovery() is None and not moved.exists()
 
 
 # B's steps once offered the recovery of an interrupted session A (a stone at A); then what the world's file
@@ -190,5 +190,5 @@ def test_after_an_interrupt_and_a_kill_the_next_start_offers_only_a_state_that_e
     assert run_editor(path, tmp_path, steps) == str(recovery)  # B is offered A's work
     assert stones(open_world(path)) == saved
     after = EditorSession.open(path, data_dir=tmp_path)
-    pending = after.pending_recovery()
+    pending = after.files.pending_recovery()
     assert (None if pending is None else stones(open_world(pending))) == offered

@@ -48,7 +48,7 @@ def test_a_headless_session_generates_on_demand_and_starts_no_threads():
     assert s.world.get_voxel(x, 1, z) != 0  # generated the first time it is read
     s.apply(Brush("cube", 1, "add", "glowstone"), (x, 200, z))
     assert s.world.blocklight(x, 202, z) == 14
-    assert threading.active_count() == threads and s.scheduler is None and s.streamer is None
+    assert threading.active_count() == threads and s.feed.scheduler is None and s.feed.streamer is None
 
 
 def test_saving_an_untitled_session_needs_a_path():
@@ -69,7 +69,7 @@ def test_apply_records_any_tool_and_returns_what_it_returns():
 def test_replace_world_is_followed_by_the_renderer_and_the_history():
     s = EditorSession(world=floor_world())
     renderer = NullRenderer()
-    s.attach_renderer(renderer)
+    s.feed.attach(renderer)
     assert (0, 0, 0) in renderer.meshes
     replaced = []
     s.events.world_replaced.connect(replaced.append)
@@ -87,7 +87,7 @@ def test_an_edit_remeshes_only_the_chunks_it_touched():
     s = EditorSession(world=floor_world())
     s.world.set_region((64, 10, 0), np.full((32, 1, 32), STONE, np.uint8))
     renderer = NullRenderer()
-    s.attach_renderer(renderer)
+    s.feed.attach(renderer)
     uploads = renderer.uploads
     s.apply(Brush("cube", 0, "add", "stone"), (5, 11, 5))
     touched = renderer.uploads - uploads
@@ -159,28 +159,30 @@ def test_the_hover_preview_shows_where_a_click_would_act():
 
 def test_autosave_goes_to_the_app_data_folder_while_untitled_and_recover_brings_it_back(tmp_path):
     s = EditorSession(world=floor_world(), data_dir=tmp_path / "data")
-    assert s.autosave() is None  # nothing unsaved yet
+    assert s.files.autosave() is None  # nothing unsaved yet
     s.apply(Brush("cube", 0, "add", "glowstone"), (3, 11, 3))
-    path = s.autosave()
+    path = s.files.autosave()
     assert path == tmp_path / "data" / "untitled.voxw.recovery" and path.exists()
     later = EditorSession(world=World(), data_dir=tmp_path / "data")
-    later.recover()
+    later.files.recover()
     assert later.world.get_voxel(3, 11, 3) == block_id("glowstone") and later.modified
 
 
 def test_the_mesher_preference_meshes_on_the_gpu_through_the_renderer():
-    """With the mesher preference at "gpu" the session hands snapshots to the renderer on the calling thread;
-    an unknown mesher in a settings file falls back to the CPU."""
+    """With the mesher preference at "gpu" the session's feed queues snapshots for the renderer's mesher on
+    the calling thread, which meshes them when the queue runs (the window: a slice each frame); an unknown
+    mesher in a settings file falls back to the CPU."""
     world = World()
     world.set_region((0, 0, 0), np.full((4, 4, 4), 1, np.uint8))
     s = EditorSession(world=world)
     renderer = NullRenderer()
     handed = []
-    s.events.snapshots_ready.connect(handed.extend)
-    s.attach_renderer(renderer)
+    s.feed.events.snapshots_ready.connect(handed.extend)
+    s.feed.attach(renderer)
     assert not handed and renderer.meshes[(0, 0, 0)].culled_faces == 6 * 16
     s.apply_preferences(replace(s.preferences(), mesher="gpu"))
-    assert s.mesher == "gpu" and s.preferences().mesher == "gpu"
-    assert [key for key, *_ in handed] == [(0, 0, 0)]
+    assert s.feed.mesher == "gpu" and s.preferences().mesher == "gpu"
+    assert [request.key for request in handed] == [(0, 0, 0)] and s.feed.meshes_pending == 1
+    assert s.feed.gpu_queue.run() == 0
     assert len(renderer.meshes[(0, 0, 0)].opaque) == 6 * 16  # culled quads, one per face
     assert Preferences(mesher="quantum").validated().mesher == "cpu"

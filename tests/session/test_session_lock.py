@@ -42,11 +42,11 @@ def test_the_open_file_is_held_until_save_as_moves_the_lock_and_close_lets_it_go
     assert lock_seen_from_outside(a) == HERE
     s.save(b)  # Save As: the new file is held, the old one let go
     assert lock_seen_from_outside(b) == HERE and lock_seen_from_outside(a) == "free"
-    s.open_file(a)
+    s.files.open(a)
     assert lock_seen_from_outside(a) == HERE and lock_seen_from_outside(b) == "free"
     s.replace_world(World())  # an untitled world: nothing held
     assert lock_seen_from_outside(a) == "free"
-    s.open_file(b)
+    s.files.open(b)
     s.close()
     assert lock_seen_from_outside(b) == "free"
 
@@ -57,7 +57,7 @@ def test_a_file_another_editor_holds_is_refused_and_nothing_changes(holder, tmp_
     s = EditorSession.open(mine)
     world = s.world
     with pytest.raises(WorldLockedError) as refused:
-        s.open_file(path)
+        s.files.open(path)
     assert refused.value.holder["pid"] == process.pid
     assert s.world is world and s.document.path == str(mine) and lock_seen_from_outside(mine) == HERE
     with pytest.raises(WorldLockedError):
@@ -71,7 +71,7 @@ def test_a_file_another_editor_holds_is_refused_and_nothing_changes(holder, tmp_
 def test_a_read_only_copy_opens_untitled_and_saves_only_under_a_new_name(holder, tmp_path):
     path, process = holder
     s = EditorSession(World())
-    s.open_file(path, read_only=True)
+    s.files.open(path, read_only=True)
     assert s.document.path is None and s.document.copy_of == str(path)
     assert s.world.get_voxel(1, 1, 1) == STONE
     s.world.set_voxel(1, 9, 1, "stone")

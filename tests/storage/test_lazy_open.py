@@ -60,7 +60,7 @@ def test_edits_on_a_lazily_opened_world_light_as_on_the_world_that_was_saved(sav
         w.set_voxel(31, 31, 31, "stone")
     assert_same_world(world, back)
     # the sky heights size every later relight window: the columns these edits reached know theirs
-    np.testing.assert_array_equal(back.heights((-64, -64), (64, 64)), world.heights((-64, -64), (64, 64)))
+    np.testing.assert_array_equal(back.heights.read((-64, -64), (64, 64)), world.heights.read((-64, -64), (64, 64)))
 
 
 def test_clean_chunks_are_evicted_past_the_budget_and_read_again_unsaved_ones_stay(saved):
@@ -71,17 +71,17 @@ def test_clean_chunks_are_evicted_past_the_budget_and_read_again_unsaved_ones_st
     back.set_voxel(0, 40, 0, "glowstone")
     edited_version = back.chunk_version((0, 1, 0))
     versions = {key: back.chunk_version(key) for key in back.chunk_keys()}
-    evicted = back.evict(0, keep=document.unsaved)
+    evicted = back.cache.evict(0, keep=document.unsaved)
     assert evicted and not set(evicted) & document.unsaved
     assert back.memory_stats()["bytes"] == 32768 * sum(
-        (not back.loaded_chunk(k).blocks.uniform) + (not back.loaded_chunk(k).light.uniform) for k in document.unsaved
+        (not back.grid.chunks[k].blocks.uniform) + (not back.grid.chunks[k].light.uniform) for k in document.unsaved
     )
     assert {key: back.chunk_version(key) for key in back.chunk_keys()} == versions  # versions never go back
     world.set_voxel(0, 40, 0, "glowstone")
     assert_same_world(world, back)  # read again as stored, the edit kept
     assert back.chunk_version((0, 1, 0)) == edited_version
     save_world(back, path, document=document)
-    assert set(back.evict(0, keep=document.unsaved)) >= {(0, 1, 0)}  # saved: it may go now
+    assert set(back.cache.evict(0, keep=document.unsaved)) >= {(0, 1, 0)}  # saved: it may go now
     assert_same_world(world, back)
 
 
@@ -114,7 +114,7 @@ def test_an_incremental_save_writes_only_what_changed_and_the_index_follows(save
     assert (3, 0, 3) in back.source.keys
     world.set_region((100, 0, 100), np.full((4, 4, 4), STONE, np.uint8))
     world.set_region((-20, 30, -20), np.zeros((32, 20, 32), np.uint8))
-    back.evict(0, keep=document.unsaved)
+    back.cache.evict(0, keep=document.unsaved)
     assert_same_world(open_world(path), world)
     assert_same_world(back, world)
 
@@ -170,8 +170,8 @@ def test_a_generated_worlds_stored_edits_are_read_when_their_columns_are_made(tm
     path = tmp_path / "g.voxw"
     save_world(world, path, document=document)
     back, back_document = open_document(path)
-    assert back.memory_stats()["chunks"] == 0 and back.has_stored_edits(1, 0) and not back.has_stored_edits(5, 5)
-    assert sorted(back.override_keys()) == sorted(document.edited)
+    assert back.memory_stats()["chunks"] == 0 and back.columns.has_edits(1, 0) and not back.columns.has_edits(5, 5)
+    assert sorted(back.columns.edit_keys()) == sorted(document.edited)
     box = (-96, 0, -32), (96, 256, 240)
     np.testing.assert_array_equal(back.get_region(*box), world.get_region(*box))
     for a, b in zip(back.get_light_region(*box), world.get_light_region(*box)):

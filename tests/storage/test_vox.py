@@ -325,15 +325,15 @@ def test_pack_and_matt_chunks_of_the_old_format_are_read_past(tmp_path):
 
 
 def test_exported_box_round_trips_through_vox(tmp_path):
-    from voxedit.storage.models import box_to_model, merge_models
+    from voxedit.storage import export_vox, import_vox
     from voxedit.world import World
 
     world = World()
     world.set_region((2, 40, 2), np.random.default_rng(5).integers(0, 8, (6, 5, 4)).astype(np.uint8))
-    write_vox(tmp_path / "box.vox", *box_to_model(world, (2, 40, 2), (8, 45, 6)))
-    models = read_vox(tmp_path / "box.vox")
-    _, blocks = merge_models(models)
-    np.testing.assert_array_equal(blocks, world.get_region((2, 40, 2), (8, 45, 6)))  # colours map back to blocks
+    export_vox(world, tmp_path / "box.vox", (2, 40, 2), (8, 45, 6))
+    back = World()
+    import_vox(back, tmp_path / "box.vox", (2, 40, 2), colours="nearest")  # each colour to its block again
+    np.testing.assert_array_equal(back.get_region((2, 40, 2), (8, 45, 6)), world.get_region((2, 40, 2), (8, 45, 6)))
 
 
 def fuzz_input(name: str, tmp_path) -> bytes:

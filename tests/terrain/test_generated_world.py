@@ -16,7 +16,7 @@ def test_a_column_is_generated_the_first_time_it_is_needed():
     assert world.chunk_keys() == []
     height = int(GEN.heights(5, 5, 1, 1)[0, 0])
     assert world.get_voxel(5, height - 1, 5) != 0 and world.get_voxel(5, height + 40, 5) == 0
-    assert world.is_generated(0, 0) and not world.is_generated(3, 3)
+    assert world.columns.is_generated(0, 0) and not world.columns.is_generated(3, 3)
     assert world.sunlight(5, 250, 5) == 15
 
 
@@ -80,6 +80,6 @@ def test_stored_chunks_of_columns_never_made_survive_a_save_as(tmp_path):
     world.set_voxel(3, 200, 3, "glowstone")
     save_world(world, tmp_path / "a.voxw", document=document)
     back, reopened = open_document(tmp_path / "a.voxw")
-    assert not back.is_generated(0, 0)  # nothing read it yet: the stored chunk waits for its column
+    assert not back.columns.is_generated(0, 0)  # nothing read it yet: the stored chunk waits for its column
     save_world(back, tmp_path / "b.voxw", document=reopened)  # Save As, and an autosave, write complete files
     assert open_world(tmp_path / "b.voxw").get_voxel(3, 200, 3) == block_id("glowstone")

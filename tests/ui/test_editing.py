@@ -117,7 +117,7 @@ def test_edits_are_remeshed_in_the_background_and_drawn(qtbot, window):
     window.docks["brush"].widget().radius.setValue(3)
     click(qtbot, window)
     qtbot.waitUntil(
-        lambda: window.session.meshes_pending == 0 and window.session.world.get_voxel(8, 12, 8) != 0,
+        lambda: window.session.feed.meshes_pending == 0 and window.session.world.get_voxel(8, 12, 8) != 0,
         timeout=10_000,
     )
     window.viewport.canvas.force_draw()
@@ -181,7 +181,7 @@ def test_a_broken_mesher_is_shown_once_and_later_edits_still_appear(qtbot, windo
     world.set_voxel(5, 11, 5, "stone")
     world.set_voxel(6, 11, 5, "stone")
     world.set_region((200, 10, 0), np.full((4, 1, 4), STONE, np.uint8))  # chunk (6, 0, 0): meshes fine
-    qtbot.waitUntil(lambda: window.session.meshes_pending == 0, timeout=10_000)
+    qtbot.waitUntil(lambda: window.session.feed.meshes_pending == 0, timeout=10_000)
     qtbot.waitUntil(lambda: (6, 0, 0) in window.viewport.presenter.renderer.store.entries, timeout=5_000)
     qtbot.wait(100)
     assert sum("the mesher broke" in text for _, _, text in dialogs) == 1

@@ -69,7 +69,7 @@ def test_the_error_of_a_slow_open_is_not_hidden_behind_its_progress_dialog(monke
             progress(done, 8)
         raise WorldFileError(f"{path} is damaged")
 
-    monkeypatch.setattr("voxedit.session.session.open_document", slow_then_broken)
+    monkeypatch.setattr("voxedit.session.files.open_document", slow_then_broken)
     progress_dialogs_showing = []
 
     def critical(parent, title, text, *args, **kwargs):
@@ -100,7 +100,7 @@ def test_an_autosave_is_offered_when_the_next_editor_opens_its_world(monkeypatch
     save_as(monkeypatch, window, tmp_path / "w.voxw")
     window.session.world.set_voxel(4, 11, 4, "glowstone")
     window.files.autosave()
-    recovery = window.session.recovery_path()
+    recovery = window.session.files.recovery_path()
     assert recovery.exists() and not open_world(tmp_path / "w.voxw").get_voxel(4, 11, 4)
     asked = []
 
@@ -166,3 +166,25 @@ def test_saving_over_a_file_another_program_replaced_asks_first(monkeypatch, win
     if answer == "Save As…":
         assert open_world(new).get_voxel(3, 11, 3) == block_id("glowstone") and window.session.document.path == str(new)
     assert window.isWindowModified() == (answer == "Cancel")
+
+
+def test_a_vox_scene_too_large_to_preview_is_offered_for_import_at_the_camera(floor_window, tmp_path, monkeypatch):
+    """Two voxels 8,191 cells apart: no clip can show them before they land, but they can land."""
+    from tests.storage.test_vox_bounds import two_voxels, write
+
+    path = write(tmp_path, two_voxels((8191, 8191, 0)))
+    asked = []
+
+    def yes(parent, title, text, *args, **kwargs):
+        asked.append(text)
+        return QtWidgets.QMessageBox.StandardButton.Yes
+
+    monkeypatch.setattr(QtWidgets.QMessageBox, "question", yes)
+    window = floor_window
+    window.files.preview_vox(str(path))
+    assert len(asked) == 1 and "cannot be shown" in asked[0]
+    assert window.session.tools.name != "paste" and window.session.history.steps[-1].text == f"Import {path.name}"
+    world = window.session.world  # the union's lowest corner at the camera's cell (8, 30, 8)
+    assert world.get_voxel(8, 30, 8 + 8191) and world.get_voxel(8 + 8191, 30, 8)
+    window.session.history.undo()
+    assert not world.get_voxel(8, 30, 8 + 8191) and not world.get_voxel(8 + 8191, 30, 8)

@@ -41,7 +41,7 @@ def tell_questions():  # the real question box, in its own nested event loop: sa
 questions = QtCore.QTimer()
 questions.timeout.connect(tell_questions)
 questions.start(20)
-QtCore.QTimer.singleShot(300, lambda: print(window.session.recovery_path(), flush=True))
+QtCore.QTimer.singleShot(300, lambda: print(window.session.files.recovery_path(), flush=True))
 sys.exit(app.exec())
 """
 
@@ -109,7 +109,7 @@ def test_a_ctrl_c_after_its_question_was_cancelled_quits_keeping_the_work(floor_
     window.session.world.set_voxel(3, 11, 3, "glowstone")
     assert not window.interrupt()
     assert asked == ["Unsaved changes"] and window.isVisible()
-    recovery = window.session.recovery_path()
+    recovery = window.session.files.recovery_path()
     assert not recovery.exists()
     assert window.interrupt()
     assert not window.isVisible() and asked == ["Unsaved changes"]
@@ -156,7 +156,7 @@ def test_a_ctrl_c_that_cannot_write_the_recovery_leaves_the_window_open(floor_wi
     def disk_full():
         raise WorldFileError("could not save: No space left on device")
 
-    monkeypatch.setattr(window.session, "autosave", disk_full)
+    monkeypatch.setattr(window.session.files, "autosave", disk_full)
     assert not window.interrupt() and not window.interrupt()
     assert window.isVisible()
     assert "voxedit: unsaved work could not be written" in capsys.readouterr().err

@@ -22,12 +22,12 @@ def test_the_window_draws_the_stored_chunks_around_the_camera_and_follows_it(mak
     world = World()
     for cx in range(24):
         for cz in range(6):
-            world.load_chunk((cx, 0, cz), STONE, 0)  # a floor of uniform stone chunks
+            world.grid.load((cx, 0, cz), STONE, 0)  # a floor of uniform stone chunks
     camera = {"x": 3 * 32 + 16.0, "y": 60.0, "z": 2 * 32 + 16.0, "yaw": 90.0, "pitch": -40.0}
     path = tmp_path / "floor.voxw"
     save_world(world, path, document=WorldDocument(metadata={"camera": camera}))
     window = make_window(World(), Camera())
-    window.session.set_render_distance(3)
+    window.session.view.render_distance = 3
     assert window.files.open(str(path))
     entries = window.viewport.presenter.renderer.store.entries
     expected = {k for k in near((3, 2), 3) if 0 <= k[0] < 24 and 0 <= k[2] < 6}

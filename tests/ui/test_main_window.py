@@ -126,9 +126,9 @@ def test_the_idle_frame_time_is_the_last_frames_own(qtbot, window):
 def test_the_window_meshes_on_the_gpu_a_slice_a_frame_and_draws_the_same(qtbot, window, monkeypatch):
     from voxedit.render import renderer as renderer_module
 
-    session = window.session
-    session.set_mesh_method("culled")
-    qtbot.waitUntil(lambda: session.meshes_pending == 0, timeout=20_000)
+    feed = window.session.feed
+    feed.set_mesh_method("culled")
+    qtbot.waitUntil(lambda: feed.meshes_pending == 0, timeout=20_000)
     real_clock = renderer_module.clock
     still = real_clock()
 
@@ -139,11 +139,11 @@ def test_the_window_meshes_on_the_gpu_a_slice_a_frame_and_draws_the_same(qtbot, 
         return image
 
     cpu = frame_with_still_water()
-    monkeypatch.setattr(window.viewport, "mesh_budget_ms", lambda: 0.0)  # one chunk a frame, however fast
+    monkeypatch.setattr(feed.gpu_queue, "frame_budget_ms", lambda _last: 0.0)  # one chunk a frame, however fast
     frames = window.viewport.frames_drawn
-    session.set_mesher("gpu")  # every chunk is queued for the GPU mesher; nothing but the frames works it off
-    assert session.meshes_pending > 3
-    qtbot.waitUntil(lambda: session.meshes_pending == 0, timeout=60_000)
+    feed.set_mesher("gpu")  # every chunk is queued for the GPU mesher; nothing but the frames works it off
+    assert feed.meshes_pending > 3
+    qtbot.waitUntil(lambda: feed.meshes_pending == 0, timeout=60_000)
     assert window.viewport.frames_drawn > frames + 3  # frames were drawn between the slices
     np.testing.assert_array_equal(frame_with_still_water(), cpu)
 

@@ -46,9 +46,10 @@ def test_preferences_survive_a_restart(qtbot, open_window):
     first.close()
     second = open_window()
     session = second.session
-    assert session.render_distance == 5 and session.view.render.fog_chunks == 5 and session.view.camera.fov == 90
+    assert session.feed.render_distance == 5 and session.view.render.fog_chunks == 5
+    assert session.view.camera.fov == 90
     assert session.invert_y and session.look_sensitivity == 0.5 and session.history.budget == 64 * 2**20
-    assert session.memory_budget == 300 * 2**20
+    assert session.feed.memory_budget == 300 * 2**20
     assert session.view.render.wireframe and second.view_actions["wireframe"].isChecked()
     assert session.tools.brush.radius == 7 and session.tools.brush.block == block_id("brick")
     assert second.docks["brush"].widget().radius.value() == 7
@@ -63,10 +64,10 @@ def test_render_distance_reads_back_the_same_after_two_restarts(make_window):
     generator = TerrainGenerator(seed=3, tree_density=0.1)
     for start in range(3):
         window = make_window(World(generator=generator), spawn_camera(generator))
-        session = window.session
-        assert session.render_distance == (8 if start == 0 else 6), start
-        assert session.streamer.distance == session.render_distance
-        assert session.view.render.fog_chunks == 3 * session.render_distance
+        session, feed = window.session, window.session.feed
+        assert feed.render_distance == (8 if start == 0 else 6), start
+        assert feed.streamer.distance == feed.render_distance
+        assert session.view.render.fog_chunks == 3 * feed.render_distance
         if start == 0:
             session.apply_preferences(replace(session.preferences(), render_distance=6))
         window.close()

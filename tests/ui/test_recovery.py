@@ -84,7 +84,7 @@ def interrupted_editor(path, data_dir):
     """An editor that puts glowstone at (4, 11, 4), autosaves and ends keeping its recovery (a second Ctrl+C)."""
     session = EditorSession.open(path, data_dir=data_dir)
     session.apply(Brush("cube", 0, "add", "glowstone"), (4, 11, 4))
-    recovery = session.autosave()
+    recovery = session.files.autosave()
     session.close()
     return recovery
 

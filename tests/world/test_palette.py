@@ -9,8 +9,7 @@ from voxedit.blocks import Palette, block_id
 from voxedit.kernels.gather import present_ids, slots_holding
 from voxedit.kernels.light_reference import blocklight_reference, sunlight_reference
 from voxedit.kernels.mesh_reference import visible_faces
-from voxedit.meshing import mesh_voxels
-from voxedit.packing import mesh_packed
+from voxedit.meshing import Snapshot, mesh, mesh_voxels
 from voxedit.world import World
 from voxedit.world.chunk import chunk_keys_in
 
@@ -50,7 +49,7 @@ def test_two_worlds_with_different_palettes_mesh_and_light_each_by_its_own():
         assert len(meshed) == len(faces)
     # the stone around a see-through voxel shows faces into it; around an opaque one it does not
     assert len(lamp.mesh_chunk(0, 0, 0)) > len(red.mesh_chunk(0, 0, 0))
-    packed = mesh_packed(*lamp.padded_chunk(-1, 0, -1), tables=lamp.palette.tables)
+    packed = mesh(Snapshot(*lamp.padded_chunk(-1, 0, -1)), tables=lamp.palette.tables)
     assert len(packed.translucent) == 6  # the lamp's faces go to the blended pass
     with pytest.raises(ValueError):
         World().set_voxel(0, 0, 0, 16)  # an id a fresh world's palette does not have
@@ -100,7 +99,7 @@ def test_moving_between_passes_remeshes_only_the_chunks_holding_the_id():
 
 
 def snapshot_meshes(world, keys):
-    return {k: mesh_packed(*world.padded_chunk(*k), tables=world.palette.tables) for k in keys}
+    return {k: mesh(Snapshot(*world.padded_chunk(*k)), tables=world.palette.tables) for k in keys}
 
 
 def same_mesh(a, b):

@@ -12,6 +12,7 @@ from voxedit.bench.common import Row, hills_column, hills_world, median_us, targ
 from voxedit.blocks import block_id
 from voxedit.meshing import mesh_voxels
 from voxedit.world import CHUNK_SIZE, World
+from voxedit.world.columns import light_column, put_column
 
 
 def core_rows(repeat: int) -> list[Row]:
@@ -96,7 +97,8 @@ def _light_rows(world: World, repeat: int) -> list[Row]:
 
     def streamed_column():
         cx = next(column_x)
-        world.install_column(cx, 0, hills_column(cx * CHUNK_SIZE, 0))
+        blocks = hills_column(cx * CHUNK_SIZE, 0)
+        put_column(world, cx, 0, blocks, light_column(world, cx, 0, blocks))
 
     runs = max(5, repeat // 10)
     rows = [

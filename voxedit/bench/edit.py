@@ -17,6 +17,7 @@ import numpy as np
 from voxedit.bench.common import Row, hills_column, hills_world, median_us, target_row
 from voxedit.blocks import block_id
 from voxedit.world import CHUNK_SIZE, World
+from voxedit.world.columns import light_column, put_column
 
 #: a MagicaVoxel model beside the checkout (../shared/data/vox), timed when it is there
 KNIGHT = Path(__file__).resolve().parents[3] / "shared" / "data" / "vox" / "chr_knight.vox"
@@ -32,7 +33,7 @@ def edit_rows(repeat: int) -> list[Row]:
     from voxedit.edit import Brush
 
     world = hills_world()
-    _follow_on_gpu(world)
+    session = _follow_on_gpu(world)
     corner = (32, 64, 32)
     rows = []
     for radius, target in ((4, 8), (8, 30)):
@@ -43,16 +44,19 @@ def edit_rows(repeat: int) -> list[Row]:
     spot = (32, 60, 31)
     ms = median_us(lambda: (torch_on.apply(world, spot), torch_off.apply(world, spot)), repeat) / 2000
     rows.append(target_row("edit to drawable, place or remove a torch", ms, "ms", 5))
+    session.close()
     return rows
 
 
-def _follow_on_gpu(world: World) -> None:
+def _follow_on_gpu(world: World):
     """A session that follows `world` into an off-screen renderer: every edit is remeshed and uploaded
-    before it returns."""
+    before it returns. Keep it while timing: a world keeps none of its subscribers alive."""
     from voxedit.render.offscreen import OffscreenRenderer
     from voxedit.session import EditorSession
 
-    EditorSession(world).attach_renderer(OffscreenRenderer().renderer)
+    session = EditorSession(world)
+    session.feed.attach(OffscreenRenderer().renderer)
+    return session
 
 
 def selection_rows(repeat: int) -> list[Row]:
@@ -65,7 +69,7 @@ def selection_rows(repeat: int) -> list[Row]:
     rows = [target_row("copy a 128³ box", median_us(lambda: copy(world, big), repeat) / 1000, "ms", 20)]
     clip = copy(world, big)
     rows.append(target_row("rotate a 128³ clip", median_us(lambda: clip.rotated(1), repeat) / 1000, "ms", 20))
-    _follow_on_gpu(world)
+    session = _follow_on_gpu(world)
     small = copy(world, Selection(Box((-80, 10, -80), (-16, 74, -16))))
     cube = Selection(Box((-40, 10, -40), (24, 74, 24)))
     slab = Selection(Box((-64, 20, -64), (64, 84, 64)))
@@ -78,6 +82,7 @@ def selection_rows(repeat: int) -> list[Row]:
         done, undone = _timed_with_undo(world, operation, max(3, repeat // 4))
         rows.append(target_row(f"{name}, to drawable", done, "ms", target))
         rows.append(target_row("  its undo, to drawable", undone, "ms", f"<= {done:.0f}", undone <= done))
+    session.close()
     return rows
 
 
@@ -109,7 +114,8 @@ def palette_rows(repeat: int, gpu: bool) -> list[Row]:
     world = World()
     for cx in range(23):
         for cz in range(3):
-            world.install_column(cx, cz, hills_column(cx * CHUNK_SIZE, cz * CHUNK_SIZE))
+            blocks = hills_column(cx * CHUNK_SIZE, cz * CHUNK_SIZE)
+            put_column(world, cx, cz, blocks, light_column(world, cx, cz, blocks))
     set_palette = _palette_writer(gpu)
     heard = []
 
@@ -118,7 +124,7 @@ def palette_rows(repeat: int, gpu: bool) -> list[Row]:
         if change.palette:
             set_palette(world.palette.packed_colors())
 
-    world.add_listener(on_change)
+    world.events.changed.connect(on_change)
     shades = iter(range(10**9))
     stone = block_id("stone")
     colour_edit = lambda: world.palette.update(stone, color=(120 + next(shades) % 2, 125, 125))  # noqa: E731
@@ -160,12 +166,12 @@ def _import_row(repeat: int) -> Row:
 
 
 def _make_drawable(world: World, keys) -> None:
-    """Mesh and pack the chunks `keys` on this thread, as a mesh job would (no upload)."""
-    from voxedit.packing import mesh_packed
+    """Mesh and pack the chunks `keys` on this thread, as a mesh job would (no upload, no face connectivity)."""
+    from voxedit.meshing import Snapshot, mesh
 
     tables = world.palette.tables
     for key in keys:
-        mesh_packed(*world.padded_chunk(*key), tables=tables)
+        mesh(Snapshot(*world.padded_chunk(*key), in_grid=False), tables=tables)
 
 
 def _palette_writer(gpu: bool):

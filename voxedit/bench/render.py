@@ -42,12 +42,12 @@ def render_rows(radius: int, frames: int) -> list[Row]:
 
     offscreen = OffscreenRenderer()
     session = EditorSession(demo_world(radius))
-    session.attach_renderer(offscreen.renderer)
+    session.feed.attach(offscreen.renderer)
     settings = RenderSettings(fog_chunks=radius)
     rows = [Row(f"render 1280x720, distance {radius}: {adapter_summary(get_device()[0])}", None, "")]
     rows += _draw_path_rows(offscreen, START_CAMERA, settings, frames)
     for method in ("greedy", "culled"):
-        session.set_mesh_method(method)
+        session.feed.set_mesh_method(method)
         offscreen.frame_ms(START_CAMERA, SIZE, settings, 2)  # upload and warm up
         ms = statistics.median(offscreen.frame_ms(START_CAMERA, SIZE, settings, frames))
         _, stats = offscreen.render(START_CAMERA, SIZE, settings)
@@ -138,15 +138,16 @@ def occlusion_rows(distance: int, frames: int, seed: int = 1) -> list[Row]:
 
     r = distance * CHUNK_SIZE
     world = World(generator=TerrainGenerator(seed=seed))
-    world.ensure_columns((-r, 0, -r), (r, 1, r))
+    world.columns.ensure((-r, 0, -r), (r, 1, r))
     views = {"low view over the hills": (LOW_VIEW, 25), "cave": (CAVE_VIEW, 75)}
     rows = [Row(f"occlusion culling, seed {seed}, distance {distance}, 1280x720: with it / frustum only", None, "")]
     offscreen = OffscreenRenderer()
     session = EditorSession(world)
-    session.attach_renderer(offscreen.renderer)
+    session.feed.attach(offscreen.renderer)
     settings = RenderSettings(fog_chunks=distance)
     for mesher in ("cpu", "gpu"):
-        session.set_mesher(mesher)
+        session.feed.set_mesher(mesher)
+        session.feed.gpu_queue.run()  # the chunks waiting for the GPU mesher, before the frames
         meshes = "CPU greedy" if mesher == "cpu" else "GPU culled"
         for name, (camera, target) in views.items():
             rows += _occlusion_pair(offscreen, camera, settings, frames, f"{name}, {meshes} meshes", target)
@@ -162,9 +163,10 @@ def _bench_view_occlusion_rows(offscreen, distance: int, frames: int) -> list[Ro
     from voxedit.session import EditorSession
 
     bench = EditorSession(demo_world(distance))
-    bench.attach_renderer(offscreen.renderer)
+    bench.feed.attach(offscreen.renderer)
     rows = _occlusion_pair(offscreen, START_CAMERA, RenderSettings(fog_chunks=distance), frames, "bench view", None)
-    bench.set_mesher("gpu")
+    bench.feed.set_mesher("gpu")
+    bench.feed.gpu_queue.run()
     rows += _occlusion_pair(
         offscreen, START_CAMERA, RenderSettings(fog_chunks=distance), frames, "bench view, GPU culled meshes", None
     )
@@ -178,7 +180,7 @@ def _random_view_rows(world: World, settings) -> list[Row]:
     from voxedit.session import EditorSession
 
     null = NullRenderer(SIZE)
-    EditorSession(world).attach_renderer(null)
+    EditorSession(world).feed.attach(null)
     saved = [_saved(null, camera, settings) for camera in _low_views(world, 40)]
     return [
         Row(
@@ -297,26 +299,29 @@ def _editor_mesher_rows(world: World, repeat: int) -> list[Row]:
     mesh job of a worker thread (CPU, greedy, here on the calling thread) beside the renderer's GPU path
     (culled quads lit on the GPU from the uploaded light and copied into the chunk store, nothing read back
     but the counts)."""
-    from voxedit.jobs.mesh_jobs import MeshRequest, run_mesh_job
+    from voxedit.jobs import GpuMeshQueue, MeshRequest, run_mesh_job
     from voxedit.render.offscreen import OffscreenRenderer
 
     renderer = OffscreenRenderer().renderer
     keys = [key for key in world.chunk_keys() if not world.surely_empty(key)]
-    snapshots = [(key, *world.padded_chunk(*key), world.palette.tables) for key in keys]
-    requests = [MeshRequest(key, 0, blocks, light, "greedy", tables) for key, blocks, light, tables in snapshots]
+    tables = world.palette.tables
+    requests = [MeshRequest(k, world.chunk_version(k), *world.padded_chunk(*k), "greedy", tables) for k in keys]
     runs = max(3, repeat // 10)
     cpu = median_us(lambda: [run_mesh_job(r) for r in requests], runs, warmup=1) / 1e6
+    queue = GpuMeshQueue(world.chunk_version)  # the core's queue, as the session's feed keeps it
+    queue.meshers.append(renderer.gpu_mesher)
+    culled = [replace(r, method="culled") for r in requests]
 
     def gpu_reload() -> None:
-        renderer.mesh_snapshots(snapshots)
-        renderer.mesh_queued()
+        queue.schedule(culled)
+        queue.run()
 
     gpu = median_us(gpu_reload, runs, warmup=1) / 1e6
-    renderer.mesh_snapshots(snapshots)
+    queue.schedule(culled)
     slices = []
-    while renderer.chunks_to_mesh:  # as the window meshes them: a slice of 8 ms before each frame
+    while queue.pending:  # as the window meshes them: a slice of 8 ms before each frame
         start = time.perf_counter()
-        renderer.mesh_queued(8.0)
+        queue.run(8.0)
         slices.append((time.perf_counter() - start) * 1000)
     return [
         Row(f"  the editor's full reload of {len(keys)} chunks, light and connectivity included:", None, ""),

@@ -15,6 +15,7 @@ import numpy as np
 from voxedit.bench.common import Row, hills_column, median_us, stored_world_file, target_row
 from voxedit.blocks import block_id
 from voxedit.world import CHUNK_SIZE, World
+from voxedit.world.palette_effects import chunks_using
 
 
 def storage_rows(stored: int, edited: int) -> list[Row]:
@@ -76,7 +77,7 @@ def _filled_world(chunks: int) -> World:
             for cy in (0, 1):
                 if count == chunks:
                     return world
-                world.load_chunk((cx, cy, cz), column[:, cy * 32 : cy * 32 + 32], np.full((32, 32, 32), 0xF0, np.uint8))
+                world.grid.load((cx, cy, cz), column[:, cy * 32 : cy * 32 + 32], np.full((32, 32, 32), 0xF0, np.uint8))
                 count += 1
     return world
 
@@ -98,7 +99,7 @@ def lazy_open_rows(stored: int, big: int) -> list[Row]:
         target_row(f"  peak memory of that open ({stored:,}), above the process after imports", peak, "MiB", 500)
     )
     world = open_world(path)  # which chunks hold an id: what a colour's delete or opacity change asks first
-    seconds = median_us(lambda: world.chunks_using({block_id("glass")}), 3, warmup=0) / 1e6
+    seconds = median_us(lambda: chunks_using(world, {block_id("glass")}), 3, warmup=0) / 1e6
     rows.append(Row(f"  find the chunks holding a colour, {stored:,} chunks all in the file", seconds, "s"))
     world.source.close()
     return rows

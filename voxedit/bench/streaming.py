@@ -49,7 +49,7 @@ def _first_area(generator, distance: int, workers: int) -> tuple[int, float]:
     from voxedit.jobs import ColumnStreamer, MeshScheduler, PoolExecutor
 
     world, executor = World(generator=generator), PoolExecutor(workers)
-    MeshScheduler(world, executor, lambda _batch: None)
+    _scheduler = MeshScheduler(world, executor, lambda _batch: None)  # held: a world keeps no subscriber alive
     streamer = ColumnStreamer(world, executor, distance, max_jobs=2 * workers)
     start = time.perf_counter()
     while streamer.loaded_fraction < 1 or executor.busy:
@@ -58,7 +58,7 @@ def _first_area(generator, distance: int, workers: int) -> tuple[int, float]:
             time.sleep(0.001)
     seconds = time.perf_counter() - start
     executor.shutdown()
-    return len(world.generated_columns()) * 8, seconds
+    return len(world.columns.generated()) * 8, seconds
 
 
 def _flying_rows(generator, camera, distance: int, fly_seconds: float) -> list[Row]:
@@ -71,7 +71,7 @@ def _flying_rows(generator, camera, distance: int, fly_seconds: float) -> list[R
     executor = PoolExecutor(2)
     offscreen = OffscreenRenderer()
     upload = offscreen.renderer.upload
-    MeshScheduler(world, executor, lambda results: [upload(key, r.mesh) for key, r in results.items()])
+    _scheduler = MeshScheduler(world, executor, lambda results: [upload(key, r.mesh) for key, r in results.items()])
     streamer = ColumnStreamer(world, executor, distance, max_jobs=4, on_drop=offscreen.renderer.remove)
     settings = RenderSettings(fog_chunks=distance)
     frames, last = [], time.perf_counter()
@@ -117,12 +117,12 @@ def _first_frame_s(path: Path, distance: int = 8) -> float:
     executor = PoolExecutor(2)
     start = time.perf_counter()
     session = EditorSession.open(path, executor=executor)
-    session.set_render_distance(distance)
-    session.attach_renderer(offscreen.renderer)
+    session.view.render_distance = distance
+    session.feed.attach(offscreen.renderer)
     _wait_for_meshes(session, executor)
     offscreen.render(session.view.camera, (1280, 720), session.view.render)
     seconds = time.perf_counter() - start
-    assert session.stored_streamer.queued == 0
+    assert session.feed.stored_streamer.queued == 0
     session.close()
     executor.shutdown()
     return seconds
@@ -130,7 +130,7 @@ def _first_frame_s(path: Path, distance: int = 8) -> float:
 
 def _wait_for_meshes(session, executor) -> None:
     """Poll `executor` until `session` has no mesh left to wait for, napping while nothing came back."""
-    while session.meshes_pending:
+    while session.feed.meshes_pending:
         if not executor.poll():
             time.sleep(0.0005)
 
@@ -145,7 +145,7 @@ def _fly_stored_rows(path: Path, fly_seconds: float) -> list[Row]:
     offscreen = OffscreenRenderer()
     executor = PoolExecutor(2)
     session = EditorSession.open(path, executor=executor)
-    session.attach_renderer(offscreen.renderer)
+    session.feed.attach(offscreen.renderer)
     _wait_for_meshes(session, executor)
     camera = session.view.camera
     frames, last = [], time.perf_counter()
@@ -156,7 +156,7 @@ def _fly_stored_rows(path: Path, fly_seconds: float) -> list[Row]:
         last = now
         session.view.camera = camera
         if now - updated > 0.1:  # as the window's timer does
-            session.update_streaming()
+            session.feed.update()
             updated = now
         executor.poll()
         frames += offscreen.frame_ms(camera, (640, 360), session.view.render, 1)

@@ -1,8 +1,8 @@
 """The one path every edit takes, and the undoable record it leaves.
 
 `commit` writes a box of new blocks, which relights the reachable window,
-bumps chunk versions and notifies the world's listeners (the mesh
-scheduler). It returns an `Edit` that keeps only the changed cells with
+bumps chunk versions and emits `world.events.changed` (the mesh
+scheduler follows it). It returns an `Edit` that keeps only the changed cells with
 their old and new blocks, so undo and redo go through the same path.
 """
 

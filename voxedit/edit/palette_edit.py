@@ -16,7 +16,7 @@ import numpy as np
 
 from voxedit.blocks import Block
 from voxedit.edit.edits import Edit, EditGroup, commit
-from voxedit.world import CHUNK_SIZE, World
+from voxedit.world import CHUNK_SIZE, World, palette_effects
 
 #: what the undo history's budget counts for one entry of a palette edit
 _ENTRY_BYTES = 128
@@ -75,7 +75,7 @@ def remove_colour(world: World, key: int | str, replacement: int | str | None = 
         raise ValueError(f"{old.name!r} cannot replace itself")
     if palette.is_builtin(old.id):
         raise ValueError(f"the built-in block {old.name!r} stays in every palette")
-    used = world.chunks_using({old.id})
+    used = palette_effects.chunks_using(world, {old.id})
     if used and new_id is None:
         raise ValueError(f"{old.name!r} is used in {len(used)} chunks: say which colour replaces it")
     group = EditGroup()
@@ -89,6 +89,6 @@ def remove_colour(world: World, key: int | str, replacement: int | str | None = 
 def _replace_in_chunk(world: World, key, old_id: int, new_id: int) -> Edit:
     lo = tuple(k * CHUNK_SIZE for k in key)
     hi = tuple(a + CHUNK_SIZE for a in lo)
-    world.make_columns(lo, hi)  # a generated world's stored edit may wait for its column to be made
+    world.columns.prepare_edit(lo, hi)  # a generated world's stored edit may wait for its column to be made
     old = world.get_region(lo, hi)
     return commit(world, lo, old, np.where(old == old_id, np.uint8(new_id), old))

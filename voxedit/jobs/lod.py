@@ -23,7 +23,7 @@ import numpy as np
 
 from voxedit.blocks import OPAQUE, block_id
 from voxedit.kernels.meshing import padded_shape
-from voxedit.packing import PackedMesh, mesh_packed
+from voxedit.meshing import PackedMesh, Snapshot, mesh
 from voxedit.world import CHUNK_SIZE
 from voxedit.world.chunk import SKY_LIGHT
 
@@ -51,9 +51,9 @@ def build_lod_meshes(generator, tx: int, tz: int, scale: int = LOD_SCALE) -> lis
         if not padded.any():
             continue  # all air: nothing to show
         _extend_water(padded)
-        mesh = mesh_packed(padded, sky_light(padded, surface, y0))
-        if mesh.quads:
-            meshes.append(LodMesh(("lod", tx, slab, tz), (tx * side, slab * side, tz * side), scale, mesh))
+        packed = mesh(Snapshot(padded, sky_light(padded, surface, y0), in_grid=False))
+        if packed.quads:
+            meshes.append(LodMesh(("lod", tx, slab, tz), (tx * side, slab * side, tz * side), scale, packed))
     return meshes
 
 

@@ -26,7 +26,7 @@ from typing import Protocol
 import numpy as np
 
 from voxedit.blocks import PaletteTables
-from voxedit.packing import PackedMesh, empty_mesh, mesh_chunk_snapshot
+from voxedit.meshing import PackedMesh, Snapshot, empty_mesh, mesh
 from voxedit.world import ChunkKey, World
 from voxedit.world.chunk import CHUNKS_HIGH
 
@@ -83,8 +83,8 @@ class SyncExecutor:
 def run_mesh_job(request: MeshRequest) -> MeshResult:
     """Mesh and pack one snapshot, with the chunk's face connectivity for the renderer's occlusion walk;
     touches nothing shared, so any thread may run it."""
-    mesh = mesh_chunk_snapshot(request.blocks, request.light, request.method, request.tables)
-    return MeshResult(request.key, request.version, mesh)
+    packed = mesh(Snapshot(request.blocks, request.light), request.method, request.tables)
+    return MeshResult(request.key, request.version, packed)
 
 
 def _mesh_unless_stale(request: MeshRequest, current_version: Callable[[ChunkKey], int]) -> MeshResult:
@@ -101,9 +101,10 @@ class MeshScheduler:
     once all its chunks are meshed (results made stale meanwhile are left out).
 
     With `snapshots` set, chunks are meshed elsewhere (on the GPU): each change's
-    snapshots go to `snapshots(list of (key, blocks, light))` at once, on the
-    calling thread (the main one, which owns the device), in one call per
-    change; chunks surely empty still come through `deliver` as empty meshes.
+    snapshots go to `snapshots(list of MeshRequest)` at once, as culled requests
+    for the GPU's queue (`voxedit.jobs.gpu_queue`), on the calling thread, in
+    one call per change; chunks surely empty still come through `deliver` as
+    empty meshes.
     """
 
     def __init__(
@@ -127,12 +128,12 @@ class MeshScheduler:
         self._queued: deque = deque()  # (batch, key) not snapshot yet, in the order asked
         self._in_flight = 0
         self._submitting = False
-        world.add_listener(self._on_world_changed)
+        world.events.changed.connect(self._on_world_changed)
 
     def close(self) -> None:
         """Stop following the world (it is being replaced): nothing queued is meshed, and results of jobs still
         out are dropped, so no mesh of this world reaches whoever shows the next."""
-        self.world.remove_listener(self._on_world_changed)
+        self.world.events.changed.disconnect(self._on_world_changed)
         self._queued.clear()
         self._batches.clear()
 
@@ -179,14 +180,16 @@ class MeshScheduler:
             self._submitting = False
 
     def _hand_over(self, keys) -> None:
-        """Snapshots of the change's chunks to the GPU mesher, and empty meshes for the chunks surely empty."""
+        """Snapshots of the change's chunks for the GPU mesher, and empty meshes for the chunks surely empty."""
         empty = {}
         snapshots = []
         for key in keys:
             if self.world.surely_empty(key):
                 empty[key] = MeshResult(key, self.world.chunk_version(key), empty_mesh())
             else:
-                snapshots.append((key, *self.world.padded_chunk(*key), self.world.palette.tables))
+                blocks, light = self.world.padded_chunk(*key)
+                version = self.world.chunk_version(key)
+                snapshots.append(MeshRequest(key, version, blocks, light, "culled", self.world.palette.tables))
         if empty:
             self.deliver(empty)
         if snapshots:

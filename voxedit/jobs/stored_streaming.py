@@ -1,7 +1,7 @@
 """Showing a lazily opened world around the camera: mesh the stored chunks near it, drop the far meshes.
 
 A world opened from a file reads its chunks on demand (see
-`voxedit.world.world`), so meshing every stored chunk at once would read the
+`voxedit.world.sources`), so meshing every stored chunk at once would read the
 whole file. Instead, like the terrain streamer, this keeps the chunk columns
 within `distance` of the camera meshed, nearest first: each update asks the
 mesh scheduler for the stored chunks of the nearest columns not shown yet (at
@@ -43,6 +43,10 @@ class StoredChunkStreamer:
         self.centre: Column = (0, 0)
         self.shown: set[Column] = set()  # columns whose stored chunks were handed to the scheduler
 
+    def set_distance(self, distance: int) -> None:
+        """Keep the columns within `distance` chunks meshed, from the next update on."""
+        self.distance = distance
+
     def wanted(self, centre: Column | None = None) -> list[Column]:
         """The columns within the distance of `centre`, nearest first."""
         centre = centre or self.centre
@@ -66,17 +70,17 @@ class StoredChunkStreamer:
         for column in wanted:
             if column in self.shown:
                 continue
-            column_keys = self.world.column_keys(*column)
+            column_keys = self.world.grid.column_keys(*column)
             if budget is not None and keys and len(keys) + len(column_keys) > budget:
                 break
             self.shown.add(column)
             keys += column_keys
-        self.world.touch(k for c in wanted for k in ((c[0], cy, c[1]) for cy in range(CHUNKS_HIGH)))
+        self.world.cache.touch(k for c in wanted for k in ((c[0], cy, c[1]) for cy in range(CHUNKS_HIGH)))
         self.scheduler.request(keys)
 
     def reshow(self) -> None:
         """Mesh every shown column again (a renderer was attached, the meshing method changed)."""
-        self.scheduler.request([k for c in self.shown for k in self.world.column_keys(*c)])
+        self.scheduler.request([k for c in self.shown for k in self.world.grid.column_keys(*c)])
 
     def _drop_far(self) -> None:
         cx, cz = self.centre

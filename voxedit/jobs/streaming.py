@@ -90,14 +90,22 @@ class ColumnStreamer:
         self._dropped_light: dict[Column, bytes] = {}
         self._reproducible: set[Column] = set()  # made from the seed alone and not edited since: may be dropped
         self._failures: dict[tuple, int] = {}
-        world.column_maker = self
-        world.add_listener(self._on_world_changed)
+        #: the world's generated columns, which this streamer makes from now on
+        self.columns = world.columns
+        self.columns.maker = self
+        world.events.changed.connect(self._on_world_changed)
+
+    def set_distance(self, distance: int, lod_distance: int) -> None:
+        """Keep the columns within `distance` chunks in full detail and far terrain out to `lod_distance` (0:
+        none), from the next update on."""
+        self.distance = distance
+        self.lod_distance = lod_distance
 
     def close(self) -> None:
         """Stop streaming: the world makes its missing columns itself again."""
-        self.world.remove_listener(self._on_world_changed)
-        if self.world.column_maker is self:
-            self.world.column_maker = None
+        self.world.events.changed.disconnect(self._on_world_changed)
+        if self.columns.maker is self:
+            self.columns.maker = None
 
     def _on_world_changed(self, change: WorldChange) -> None:
         for cx, _, cz in change.edited:
@@ -116,12 +124,12 @@ class ColumnStreamer:
     @property
     def queued(self) -> int:
         """Columns within the distance still to generate."""
-        return sum(1 for c in self.wanted() if not self.world.is_generated(*c))
+        return sum(1 for c in self.wanted() if not self.columns.is_generated(*c))
 
     @property
     def loaded_fraction(self) -> float:
         wanted = self.wanted()
-        return sum(self.world.is_generated(*c) for c in wanted) / len(wanted)
+        return sum(self.columns.is_generated(*c) for c in wanted) / len(wanted)
 
     # ------------------------------------------------------------- update
     def update(self, x: float, z: float, forward: tuple[float, float] = (0.0, -1.0)) -> None:
@@ -142,7 +150,7 @@ class ColumnStreamer:
         todo = [
             c
             for c in self.wanted()
-            if not self.world.is_generated(*c) and c not in self.in_flight and not self._given_up("column", c)
+            if not self.columns.is_generated(*c) and c not in self.in_flight and not self._given_up("column", c)
         ]
 
         def cost(c):
@@ -156,14 +164,12 @@ class ColumnStreamer:
         cx, cz = self.centre
         limit = (self.distance + 1) ** 2
         keep = set(self.wanted())  # whole tiles when far terrain is on: they may reach past the distance
-        far = [
-            c for c in self.world.generated_columns() if c not in keep and (c[0] - cx) ** 2 + (c[1] - cz) ** 2 > limit
-        ]
+        far = [c for c in self.columns.generated() if c not in keep and (c[0] - cx) ** 2 + (c[1] - cz) ** 2 > limit]
         dropped = []
         for column in far:
             if column in self._reproducible:
                 self._reproducible.discard(column)
-                self._dropped_light[column] = zlib.compress(self.world.remove_column(*column).tobytes(), 1)
+                self._dropped_light[column] = zlib.compress(self.columns.remove(*column).tobytes(), 1)
                 dropped.extend((column[0], cy, column[1]) for cy in range(CHUNKS_HIGH))
         if dropped and self.on_drop is not None:
             self.on_drop(dropped)
@@ -180,7 +186,7 @@ class ColumnStreamer:
         gone = [
             t
             for t in self.lod_tiles
-            if t not in near or (t in detailed and all(self.world.is_generated(*c) for c in _columns_of(t)))
+            if t not in near or (t in detailed and all(self.columns.is_generated(*c) for c in _columns_of(t)))
         ]
         keys = [k for t in gone for k in self.lod_tiles.pop(t)]
         if keys and self.on_drop is not None:
@@ -218,7 +224,7 @@ class ColumnStreamer:
         )
 
     def _generated(self, column: Column, blocks) -> None:
-        if self.world.is_generated(*column) or column not in self.wanted():
+        if self.columns.is_generated(*column) or column not in self.wanted():
             self.in_flight.discard(column)
             return
         plan = self._plan(column, blocks)
@@ -233,13 +239,13 @@ class ColumnStreamer:
         known = self._known_light(column)
         if known is not None:  # coming back: its light is known, and its neighbours expect it
             return ColumnPlan(column, blocks, None, {}, known)
-        job = self.world.column_light_job(*column, blocks)
+        job = self.columns.light_job(*column, blocks)
         keys = chunk_keys_in(*window(*column_box(*column), 0))
         return ColumnPlan(column, blocks, job, {key: self.world.chunk_version(key) for key in keys})
 
     def _lit(self, plan: ColumnPlan, light) -> None:
         self.in_flight.discard(plan.column)
-        if self.world.is_generated(*plan.column):
+        if self.columns.is_generated(*plan.column):
             return  # an edit made it meanwhile
         if any(self.world.chunk_version(k) != v for k, v in plan.versions.items()):
             return  # its window changed meanwhile: the next update plans it again
@@ -250,12 +256,12 @@ class ColumnStreamer:
         blocks = self.world.generator.column(cx, cz)
         known = self._known_light((cx, cz))
         if known is None:
-            known = run_relight(self.world.column_light_job(cx, cz, blocks))
+            known = run_relight(self.columns.light_job(cx, cz, blocks))
         self._put((cx, cz), blocks, known)
 
     def _put(self, column: Column, blocks: np.ndarray, light) -> None:
-        reproducible = not self.world.has_stored_edits(*column)
-        self.world.put_column(*column, blocks, light)
+        reproducible = not self.columns.has_edits(*column)
+        self.columns.put(*column, blocks, light)
         self._dropped_light.pop(column, None)
         if reproducible:
             self._reproducible.add(column)

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
-from voxedit.packing import WORDS_PER_QUAD, PackedMesh
+from voxedit.meshing import WORDS_PER_QUAD, PackedMesh
 from voxedit.render.allocator import RangeAllocator
 from voxedit.render.frame import MeshEntry, MeshTable
 

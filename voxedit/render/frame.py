@@ -19,7 +19,7 @@ import numpy as np
 from voxedit.camera import Camera, boxes_in_frustum, frustum_planes
 from voxedit.kernels.draw_lists import frame_records
 from voxedit.kernels.visibility import unreached_rows
-from voxedit.packing import PackedMesh
+from voxedit.meshing import PackedMesh
 from voxedit.render_settings import RenderSettings
 from voxedit.world import CHUNK_SIZE
 
@@ -45,7 +45,7 @@ class FrameStats:
     walk_ms: float = 0.0  # of which the occlusion walk
     submit_ms: float = 0.0  # time the submit took (the OpenGL backend does the frame's GL work in it)
     frame_ms: float = 0.0  # the whole frame, presenting included, set by the window
-    chunks_to_mesh: int = 0  # chunks still queued for the GPU mesher after this frame's share of it
+    chunks_to_mesh: int = 0  # chunks still waiting for the GPU mesher after this frame's share, set by the window
 
     def as_dict(self) -> dict:
         return asdict(self)

@@ -10,7 +10,7 @@ count; the renderer can draw them where they are. `mesh_voxels_gpu` is the
 GPU twin of `voxedit.meshing.mesh_voxels(voxels, "culled")`: the same records
 (in another order), read back and unpacked.
 
-The quads are those of `voxedit.packing` (12 bytes, light in word 2), with
+The quads are those of `voxedit.meshing.packing` (12 bytes, light in word 2), with
 bit 5 of x, y and z in bits 29, 30 and 31 of word 0 so that boxes of up to
 64 a side fit; in a 32-cell chunk those bits are zero and the words are
 exactly what `pack_quads` makes. Given the box's padded light (the world's
@@ -38,8 +38,7 @@ import numpy as np
 import wgpu
 
 from voxedit.blocks import BUILTIN, PaletteTables
-from voxedit.meshing import MAX_SIDE, QUAD_DTYPE, method_code, padded_voxels
-from voxedit.packing import WORDS_PER_QUAD
+from voxedit.meshing import MAX_SIDE, QUAD_DTYPE, WORDS_PER_QUAD, method_code, padded_voxels
 from voxedit.render.gpu import get_device
 from voxedit.resources import load_shader
 
@@ -199,8 +198,8 @@ class GpuMesher:
         sizes = [nx, ny, nz, nx * ny * nz, (ny + 2) * row, row, self._capacity, light_word]
         head = np.array([*sizes, 0, 0, 0, 0], np.uint32)  # then Params.options, unused (LIT decides)
         opaque = np.packbits(tables.opaque.astype(bool), bitorder="little")
-        blended = np.packbits(tables.alpha < 1, bitorder="little")  # drawn blended, as `voxedit.jobs` splits them
-        return np.concatenate([head.view(np.uint8), opaque, blended])
+        see_through = np.packbits(tables.see_through, bitorder="little")  # the pass `voxedit.meshing` packs
+        return np.concatenate([head.view(np.uint8), opaque, see_through])
 
     def _read(self, buffer: wgpu.GPUBuffer, size: int) -> np.ndarray:
         buffer.map_sync(wgpu.MapMode.READ, 0, size)

@@ -1,13 +1,14 @@
-"""A renderer without a GPU: the renderer's interface (upload, remove, draw, pick), for tests of sessions,
-scheduling and tools on machines with no adapter."""
+"""A renderer without a GPU: the renderer's interface (`voxedit.meshing.ChunkRenderer`: upload, remove,
+draw, pick, and a stand-in for the GPU mesher), for tests of sessions, scheduling and tools on machines with
+no adapter."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from voxedit.blocks import BUILTIN
+from voxedit.blocks import BUILTIN, PaletteTables
 from voxedit.camera import Camera, frustum_planes
-from voxedit.packing import PackedMesh, mesh_chunk_snapshot
+from voxedit.meshing import ChunkMesher, PackedMesh, Snapshot, mesh
 from voxedit.render.frame import (
     FrameStats,
     MeshEntry,
@@ -33,6 +34,7 @@ class NullRenderer:
         self.uploads = 0
         self.lines = (np.zeros((0, 2, 3)), np.zeros((0, 4)))
         self.palette = BUILTIN.packed_colors().copy()  # what the renderer's palette buffer would hold
+        self.gpu_mesher: ChunkMesher = CpuChunkMesher(self)
 
     @property
     def entries(self) -> dict:
@@ -46,13 +48,6 @@ class NullRenderer:
             self.table.put(key, MeshEntry.of(key, mesh, 0, 0, origin, scale, ghost))
         if ghost is None and origin is None and is_chunk_key(key):
             self.visibility.set(key, mesh.connectivity)
-
-    chunks_to_mesh = 0  # snapshots are meshed as they come: nothing waits
-
-    def mesh_snapshots(self, snapshots) -> None:
-        """What the renderer meshes on the GPU, meshed here on the CPU at once: the same culled, lit quads."""
-        for key, blocks, light, tables in snapshots:
-            self.upload(key, mesh_chunk_snapshot(blocks, light, "culled", tables))
 
     def set_palette(self, colors: np.ndarray) -> None:
         self.palette = palette_colors(colors).copy()
@@ -93,3 +88,13 @@ class NullRenderer:
     def pick(self, x: float, y: float):
         """Nothing is drawn, so nothing is under a pixel."""
         return None
+
+
+class CpuChunkMesher:
+    """The null renderer's stand-in for the GPU mesher: the same culled, lit quads, meshed on the CPU."""
+
+    def __init__(self, renderer: NullRenderer):
+        self._renderer = renderer
+
+    def mesh_chunk(self, key, snapshot: Snapshot, tables: PaletteTables) -> None:
+        self._renderer.upload(key, mesh(snapshot, "culled", tables))

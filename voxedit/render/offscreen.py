@@ -20,7 +20,7 @@ class OffscreenRenderer:
     """A Renderer drawing into its own texture, for `voxedit render`, screenshots and tests.
 
     Meshes reach `renderer` from whoever follows the world (a session's
-    `attach_renderer(offscreen.renderer)`).
+    `feed.attach(offscreen.renderer)`).
     """
 
     def __init__(self):
@@ -31,9 +31,7 @@ class OffscreenRenderer:
     def frame_ms(
         self, camera: Camera, size: tuple[int, int], settings: RenderSettings, frames: int, time: float = 0.0
     ) -> list[float]:
-        """Wall time of `frames` frames drawn and finished on the device (no read-back), in ms; chunks queued
-        for the GPU mesher are meshed first."""
-        self.renderer.mesh_queued()
+        """Wall time of `frames` frames drawn and finished on the device (no read-back), in ms."""
         texture = self.target(size)
         times = []
         for _ in range(frames):
@@ -66,10 +64,9 @@ class OffscreenRenderer:
     ) -> tuple[np.ndarray, FrameStats]:
         """Draw one frame of `size` (width, height); returns (height x width x 4 uint8 image, stats).
 
-        Off-screen frames are repeatable: the water's phase is `time` (seconds), not the wall clock, and
-        every chunk queued for the GPU mesher is meshed first.
+        Off-screen frames are repeatable: the water's phase is `time` (seconds), not the wall clock. Chunks
+        waiting for the GPU mesher are the core's to mesh first (`session.feed.gpu_queue.run()`).
         """
-        self.renderer.mesh_queued()
         texture = self.target(size)
         stats = self.renderer.draw(texture, camera, settings or RenderSettings(), cull_camera, memory, time)
         return self._read(texture, size), stats

@@ -31,12 +31,6 @@ class CanvasPresenter:
         settings: RenderSettings,
         cull_camera: Camera | None = None,
         memory: dict | None = None,
-        mesh_budget_ms: float = 0.0,
     ) -> FrameStats:
-        """Draw into the canvas's current texture with the meshes uploaded so far, after spending up to
-        `mesh_budget_ms` on chunks queued for the GPU mesher (one chunk at least; the stats say how many
-        are left)."""
-        left = self.renderer.mesh_queued(mesh_budget_ms)
-        stats = self.renderer.draw(self._context.get_current_texture(), camera, settings, cull_camera, memory)
-        stats.chunks_to_mesh = left
-        return stats
+        """Draw into the canvas's current texture with the meshes uploaded so far."""
+        return self.renderer.draw(self._context.get_current_texture(), camera, settings, cull_camera, memory)

@@ -2,7 +2,10 @@
 
 Its interface is upload (a mesh under a key), remove (keys), draw (a frame
 into a target texture) and pick (the world point under a pixel of the last
-frame). `draw` culls meshes against the culling camera's frustum, builds
+frame), the core's `voxedit.meshing.ChunkRenderer`; its `gpu_mesher` meshes
+a chunk's snapshot with the compute shader straight into the chunk store,
+one chunk at a time as the core's queue (`voxedit.jobs.gpu_queue`) asks.
+`draw` culls meshes against the culling camera's frustum, builds
 the frame's draw records (`voxedit.render.frame`) and draws, in one render
 pass, the opaque quads, then blended and back to front the see-through ones,
 then ghosts and overlay lines: each of the three with one
@@ -22,11 +25,13 @@ import numpy as np
 import wgpu
 from wgpu.backends.wgpu_native.extras import multi_draw_indirect
 
+from voxedit.blocks import PaletteTables
 from voxedit.camera import Camera, frustum_planes
 from voxedit.kernels.draw_lists import frame_matrices
-from voxedit.packing import PackedMesh, chunk_connectivity
+from voxedit.meshing import ChunkMesher, PackedMesh, Snapshot, chunk_connectivity
 from voxedit.render.chunk_store import QUAD_BYTES, SLOT_BYTES, ChunkStore
 from voxedit.render.frame import FramePlan, FrameStats, is_chunk_key, palette_colors, per_chunk_plan, plan_frame
+from voxedit.render.gpu_mesher import GpuMesher
 from voxedit.render.occlusion import ChunkVisibility
 from voxedit.render.pipelines import DEPTH_FORMAT, PICK_FORMAT, create_pipelines, frame_uniform
 from voxedit.render_settings import OVERLAYS, PREVIEW_SHAPES, RenderSettings
@@ -122,8 +127,7 @@ class Renderer:
         self._line_buffer: wgpu.GPUBuffer | None = None
         self._line_count = 0
         self._start = clock()
-        self._mesher = None  # the compute mesher, made when first asked to mesh on the GPU
-        self._to_mesh: dict = {}  # key -> (blocks, light, tables): snapshots queued for it, oldest first
+        self.gpu_mesher: ChunkMesher = GpuChunkMesher(device, self.store, self.visibility)
         self._recorded = 0.0  # when the last pass was recorded, before its submit
         self._written: dict = {}  # id(uniform buffer) -> the bytes last written to it
         self._target_view: tuple | None = None  # (texture, its view): off-screen targets are drawn into again
@@ -145,49 +149,10 @@ class Renderer:
         self.device.queue.write_buffer(self.pipelines.palette, 0, palette_colors(colors))
 
     def upload(self, key, mesh: PackedMesh, origin=None, scale: int = 1, ghost=None) -> None:
-        """Show `mesh` under `key` from the next frame on, replacing what was there (see ChunkStore.upload) and
-        any snapshot of the key still queued for the GPU mesher (a mesh delivered is current)."""
-        self._to_mesh.pop(key, None)
+        """Show `mesh` under `key` from the next frame on, replacing what was there (see ChunkStore.upload)."""
         self.store.upload(key, mesh, origin, scale, ghost)
         if ghost is None and origin is None and is_chunk_key(key):
             self.visibility.set(key, mesh.connectivity)
-
-    def mesh_snapshots(self, snapshots) -> None:
-        """Queue chunks to mesh on the GPU; `mesh_queued` meshes them and shows them, replacing what their keys
-        held. `snapshots` is a list of (key, blocks, light, tables): padded 32³ snapshots as
-        `World.padded_chunk` takes them, and the world's palette tables when they were taken. A newer
-        snapshot of a queued key replaces the older one in its place in the queue."""
-        for key, blocks, light, tables in snapshots:
-            self._to_mesh[key] = (blocks, light, tables)
-
-    @property
-    def chunks_to_mesh(self) -> int:
-        """Chunks queued for the GPU mesher."""
-        return len(self._to_mesh)
-
-    def mesh_queued(self, budget_ms: float | None = None) -> int:
-        """Mesh queued chunks on the GPU, oldest first, until `budget_ms` is spent (at least one; None: all of
-        them); returns how many are left. The window spends a slice of each frame on it, so a remesh of the
-        whole world shows chunk by chunk while the window answers. The compute mesher
-        (`voxedit.render.gpu_mesher`, culled quads with AO and each corner's light from the uploaded light)
-        leaves the quads on the GPU; only their two counts come back, to size the chunk's range, and the
-        quads are copied there on the GPU. The face connectivity is worked out here on the CPU. Call it
-        on the thread that owns the device."""
-        if self._to_mesh and self._mesher is None:
-            from voxedit.render.gpu_mesher import GpuMesher
-
-            self._mesher = GpuMesher(self.device)
-        started = clock()
-        while self._to_mesh:
-            key = next(iter(self._to_mesh))
-            blocks, light, tables = self._to_mesh.pop(key)
-            mesh = self._mesher.mesh_padded(blocks, CHUNK_SIZE, light, tables=tables)
-            naive = 6 * int(np.count_nonzero(blocks[1:-1, 1:-1, 1 : CHUNK_SIZE + 1]))
-            self.store.copy_mesh(key, (mesh.opaque, mesh.opaque_count), (mesh.blended, mesh.blended_count), naive)
-            self.visibility.set(key, chunk_connectivity(blocks, tables.opaque))
-            if budget_ms is not None and (clock() - started) * 1000 >= budget_ms:
-                break
-        return len(self._to_mesh)
 
     def set_lines(self, segments: np.ndarray, colors: np.ndarray) -> None:
         """Overlay lines from the next frame on, replacing the last ones: `segments` (n, 2, 3) world points,
@@ -205,17 +170,14 @@ class Renderer:
         self.device.queue.write_buffer(self._line_buffer, 0, data)
 
     def remove(self, keys) -> None:
-        """Forget the meshes of these keys (chunks dropped from the world, far tiles given way), and their
-        snapshots queued for the GPU mesher."""
+        """Forget the meshes of these keys (chunks dropped from the world, far tiles given way)."""
         for key in keys:
-            self._to_mesh.pop(key, None)
             self.store.remove(key)
             self.visibility.discard(key)
 
     def clear(self) -> None:
-        """Forget every mesh and every queued snapshot (another world is about to be shown)."""
+        """Forget every mesh (another world is about to be shown)."""
         self.remove(list(self.store.entries))
-        self._to_mesh.clear()
         self.visibility.clear()
 
     # ---------------------------------------------------------------- draw
@@ -388,3 +350,30 @@ class Renderer:
             )
             self._depth = ((width, height), texture, texture.create_view())
         return self._depth[2]
+
+
+class GpuChunkMesher:
+    """The renderer's meshing of world chunks on the GPU (a `voxedit.meshing.ChunkMesher`).
+
+    The compute mesher (`voxedit.render.gpu_mesher`: culled quads with AO and
+    each corner's light from the uploaded light), made when first asked,
+    leaves the quads on the GPU; only their two counts come back, to size the
+    chunk's range in the store, and the quads are copied there on the GPU.
+    The face connectivity is worked out here on the CPU. Use it on the thread
+    that owns the device.
+    """
+
+    def __init__(self, device: wgpu.GPUDevice, store: ChunkStore, visibility: ChunkVisibility):
+        self._device = device
+        self._store = store
+        self._visibility = visibility
+        self._mesher: GpuMesher | None = None
+
+    def mesh_chunk(self, key, snapshot: Snapshot, tables: PaletteTables) -> None:
+        if self._mesher is None:
+            self._mesher = GpuMesher(self._device)
+        blocks = snapshot.blocks
+        mesh = self._mesher.mesh_padded(blocks, CHUNK_SIZE, snapshot.light, tables=tables)
+        naive = 6 * int(np.count_nonzero(blocks[1:-1, 1:-1, 1 : CHUNK_SIZE + 1]))
+        self._store.copy_mesh(key, (mesh.opaque, mesh.opaque_count), (mesh.blended, mesh.blended_count), naive)
+        self._visibility.set(key, chunk_connectivity(blocks, tables.opaque))

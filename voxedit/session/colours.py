@@ -19,6 +19,7 @@ from voxedit import edit
 from voxedit.blocks import Block, PaletteChange
 from voxedit.session.tools import aim
 from voxedit.storage import read_palette, write_palette
+from voxedit.world import palette_effects
 
 PALETTE_SORTS = ("id", "hue")
 
@@ -62,7 +63,7 @@ class ColourActions:
 
     def in_use(self, key: int | str) -> bool:
         """Whether any voxel of the world holds this entry (chunks still in the file included)."""
-        return bool(self.session.world.chunks_using({self.palette.resolve(key)}))
+        return bool(palette_effects.chunks_using(self.session.world, {self.palette.resolve(key)}))
 
     # ------------------------------------------------------------ changing
     def add(self, color, name: str | None = None, emission: int = 0, *, opaque: bool | None = None) -> int:
@@ -140,9 +141,9 @@ class ColourActions:
     def follow(self) -> None:
         """Hear the palette of the session's (new) world from now on, and no longer the one heard before."""
         if self._followed is not None:
-            self._followed.remove_listener(self._on_palette_changed)
+            self._followed.events.changed.disconnect(self._on_palette_changed)
         self._followed = self.palette
-        self._followed.add_listener(self._on_palette_changed)
+        self._followed.events.changed.connect(self._on_palette_changed)
         self._keep_tools_valid()
 
     def _on_palette_changed(self, change: PaletteChange) -> None:

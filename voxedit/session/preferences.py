@@ -15,8 +15,8 @@ from voxedit.blocks import get_block
 from voxedit.edit import MAX_RADIUS, MODES, SHAPES
 from voxedit.render_settings import OVERLAYS
 from voxedit.session.colours import PALETTE_SORTS
+from voxedit.session.settings import MAX_RENDER_DISTANCE
 
-MAX_RENDER_DISTANCE = 64
 #: where chunks are meshed: on worker threads, or by the renderer's compute shader
 MESHERS = ("cpu", "gpu")
 

@@ -5,7 +5,8 @@
 name, the brush, the light tool's block and mode, how a drawn selection
 combines and what it selects, and whether a paste replaces. `ViewSettings`
 (`session.view`) holds how the world is looked at: the camera and its mode,
-the render settings, the flying speed and whether culling is frozen. The
+the render settings, the render distance, the flying speed and whether
+culling is frozen. The
 window's docks, menus and viewport read and write these fields and follow
 their events; no setting lives only in a widget, and setting one from a
 script is all it takes (`session.tools.brush = replace(session.tools.brush,
@@ -30,6 +31,8 @@ SELECTION_SHAPES = ("box", "wand")
 CAMERA_MODES = ("fly", "orbit")
 #: the flying speed's range, blocks per second (the wheel steps through it)
 SPEED_RANGE = (1.0, 400.0)
+#: the most chunks of full detail around the camera
+MAX_RENDER_DISTANCE = 64
 
 
 @dataclass(frozen=True)
@@ -86,6 +89,11 @@ def _brush(value) -> None:
 def _light(value) -> None:
     _kind("light", LightSettings)(value)
     _choice("light mode", ("place", "remove"))(value.mode)
+
+
+def _distance(value) -> None:
+    if type(value) is not int or not 1 <= value <= MAX_RENDER_DISTANCE:
+        raise ValueError(f"the render distance is 1 to {MAX_RENDER_DISTANCE} chunks, got {value!r}")
 
 
 def _speed(value) -> None:
@@ -150,6 +158,8 @@ class ViewSettings(_Checked):
     #: is under the cursor, middle-drag pans, the wheel zooms)
     camera_mode: str = "fly"
     render: RenderSettings = field(default_factory=RenderSettings)
+    #: chunks of full detail around the camera (far terrain reaches three times further)
+    render_distance: int = 8
     #: blocks per second while flying (the wheel changes it)
     fly_speed: float = 20.0
     #: the culling camera stays where it was while the view flies on (F7)
@@ -159,6 +169,7 @@ class ViewSettings(_Checked):
         "camera": _kind("camera", Camera),
         "camera_mode": _choice("camera mode", CAMERA_MODES),
         "render": _kind("render", RenderSettings),
+        "render_distance": _distance,
         "fly_speed": _speed,
         "frozen_culling": _kind("frozen_culling", bool),
     }

@@ -67,10 +67,10 @@ class WorldDocument:
         return None if self.file is None else self.file.save_id
 
     def follow(self, world: World) -> None:
-        world.add_listener(self._on_world_changed)
+        world.events.changed.connect(self._on_world_changed)
 
     def unfollow(self, world: World) -> None:
-        world.remove_listener(self._on_world_changed)
+        world.events.changed.disconnect(self._on_world_changed)
 
     def _on_world_changed(self, change: WorldChange) -> None:
         if not change.generated:

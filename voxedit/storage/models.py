@@ -138,15 +138,6 @@ def merge_indices(models: list[VoxModel]) -> tuple[tuple[int, int, int], np.ndar
     return tuple(lo), indices
 
 
-def merge_models(models: list[VoxModel]) -> tuple[tuple[int, int, int], np.ndarray]:
-    """All models in one block array at their scene positions, colours taken to the nearest built-in
-    blocks: (position of [0, 0, 0], blocks)."""
-    lo, indices = merge_indices(models)
-    if not models:
-        return lo, indices
-    return lo, nearest_blocks(models[0].palette)[indices]
-
-
 def box_to_model(world: World, lo, hi, mask: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, dict]:
     """(voxels, RGBA palette, materials) of a box of the world, ready for `write_vox`: palette index =
     block id, coloured with the entry's exact RGBA, and a MATL record for every emissive or see-through

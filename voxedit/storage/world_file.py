@@ -264,9 +264,10 @@ def read_file_ids(path) -> tuple[str | None, str | None] | None:
 def _complete(world: World, document: WorldDocument | None) -> set:
     """The chunks of a complete file: a generated world's edits (its stored ones not made yet included),
     or every stored chunk."""
-    if world.generator is None or document is None:
-        return set(world.chunk_keys()) | set(world.override_keys())
-    return document.edited | set(world.override_keys())
+    if world.generator is None:
+        return set(world.chunk_keys())
+    waiting = set(world.columns.edit_keys())
+    return (set(world.chunk_keys()) if document is None else document.edited) | waiting
 
 
 def _stored_format(path: Path) -> int | None:
@@ -342,7 +343,7 @@ def _write(world: World, target: Path, keys, metadata: dict, progress: Progress 
         _prepare_schema(connection, target)
         compressor = zstandard.ZstdCompressor(level=3)
         for done, key in enumerate(keys):
-            chunk = world.loaded_chunk(key)
+            chunk = world.grid.chunks.get(key)
             if chunk is None and source is not None and key in source.keys:
                 if not same_file:  # never read in: its stored rows go across as they are
                     copies.append(key)
@@ -406,8 +407,8 @@ def _copy_stored(connection, compressor, source: StoredChunks, keys: list) -> se
 
 
 def _write_chunk(connection, compressor, world: World, key, chunk) -> bool:
-    """Write one chunk from memory (or the override waiting for its column); False when it was deleted."""
-    waiting = world.stored_override(key) if chunk is None else None
+    """Write one chunk from memory (or the stored edit waiting for its column); False when it was deleted."""
+    waiting = world.columns.edit(key) if chunk is None and world.generator is not None else None
     if waiting is not None:  # read from a file, its column not made yet: its light follows from the blocks
         connection.execute(_INSERT, (*key, *encode_blocks(compressor, key, waiting)))
         return True

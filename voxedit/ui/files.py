@@ -13,6 +13,7 @@ offered whenever its world is opened (the session says which is news).
 
 from __future__ import annotations
 
+import math
 from functools import partial
 from pathlib import Path
 
@@ -29,7 +30,9 @@ from voxedit.storage import (
 )
 from voxedit.storage.gltf import export_glb
 from voxedit.storage.vox import VoxFormatError
+from voxedit.storage.vox_import import ClipTooLargeError
 from voxedit.terrain import spawn_camera
+from voxedit.ui.dialogs import busy_cursor
 from voxedit.ui.terrain_stream import NewWorldDialog
 from voxedit.world import CHUNK_SIZE, World
 
@@ -90,15 +93,15 @@ class FileActions(QtCore.QObject):
         """A new world from the New World dialog: generated terrain, or an empty canvas for a model."""
         if not self.maybe_save():
             return
-        dialog = NewWorldDialog(self.session.render_distance, self.window)
+        dialog = NewWorldDialog(self.session.feed.render_distance, self.window)
         if dialog.exec() != QtWidgets.QDialog.DialogCode.Accepted:
             return
-        self.session.discard_recovery()
+        self.session.files.discard_recovery()
         if dialog.wants_canvas:
             self.session.new_canvas(dialog.canvas_size(), dialog.ground.value())
             return
         generator = dialog.generator()
-        self.session.set_render_distance(dialog.distance.value())
+        self.session.view.render_distance = dialog.distance.value()
         self.session.replace_world(World(generator=generator), spawn_camera(generator))
         self.session.view.camera_mode = "fly"
 
@@ -116,12 +119,12 @@ class FileActions(QtCore.QObject):
         The autosave of the world it replaces is deleted (its changes were saved or discarded), unless
         `keep_recovery`: at start-up, the untitled world's autosave waits to be offered another time.
         """
-        previous_recovery = None if keep_recovery else self.session.recovery_path()
+        previous_recovery = None if keep_recovery else self.session.files.recovery_path()
         name = Path(path).name
         opened = self._with_progress(
             f"Opening {name}…",
             "Open World",
-            partial(self.session.open_file, path),
+            partial(self.session.files.open, path),
             on_locked=lambda error: self._open_copy(path, error),
         )
         if not opened:
@@ -188,7 +191,7 @@ class FileActions(QtCore.QObject):
             return False
         name = Path(path).name
         return self._with_progress(
-            f"Opening a copy of {name}…", "Open World", partial(self.session.open_file, path, read_only=True)
+            f"Opening a copy of {name}…", "Open World", partial(self.session.files.open, path, read_only=True)
         )
 
     def _with_progress(self, text: str, title: str, work, on_locked=None, on_replaced=None) -> bool:
@@ -214,14 +217,14 @@ class FileActions(QtCore.QObject):
     def autosave(self) -> None:
         """Write a complete copy to the recovery file if there are unsaved changes."""
         try:
-            self.session.autosave()
+            self.session.files.autosave()
         except WorldFileError as error:
             self.window.statusBar().showMessage(f"Autosave failed: {error}", 10000)
 
     def offer_recovery(self) -> None:
         """Offer the unsaved work that an editor left on the world now open (a crash, a kill, a second Ctrl+C):
         recover it, or throw it away. The session says whether there is any that is news."""
-        path = self.session.pending_recovery()
+        path = self.session.files.pending_recovery()
         if path is None:
             return
         answer = QtWidgets.QMessageBox.question(
@@ -230,10 +233,10 @@ class FileActions(QtCore.QObject):
             f"An editor ended without saving its work on this world. Recover the unsaved work from {path}?",
         )
         if answer != Buttons.Yes:
-            self.session.discard_recovery()
+            self.session.files.discard_recovery()
             return
         try:
-            self.session.recover()
+            self.session.files.recover()
         except WorldFileError as error:
             self.show_error("Recover", str(error))
 
@@ -263,6 +266,9 @@ class FileActions(QtCore.QObject):
         """Show the models of a .vox file where a click would place them (the paste preview)."""
         try:
             clip = read_vox_clip(path)
+        except ClipTooLargeError as error:  # a wide, sparse scene: it can be placed, only not shown first
+            self._import_at_camera(path, error)
+            return
         except (VoxFormatError, OSError) as error:
             self.show_error("Import .vox", str(error))
             return
@@ -271,6 +277,25 @@ class FileActions(QtCore.QObject):
         self.window.statusBar().showMessage(
             f"{Path(path).name}: {sx} × {sy} × {sz}. Click to place it; R turns, X and Z flip, Esc cancels", 10000
         )
+
+    def _import_at_camera(self, path: str, error: ClipTooLargeError) -> None:
+        """Offer to place a scene too large to preview with its lowest corner at the camera's cell."""
+        at = tuple(int(math.floor(v)) for v in self.session.view.camera.position)
+        answer = QtWidgets.QMessageBox.question(
+            self.window,
+            "Import .vox",
+            f"{error}.\n\nImport it with its lowest corner at the camera ({at[0]} {at[1]} {at[2]})? "
+            "Undo takes it away.",
+        )
+        if answer != Buttons.Yes:
+            return
+        try:
+            with busy_cursor():
+                self.session.import_vox(path, at)
+        except (VoxFormatError, OSError) as error:
+            self.show_error("Import .vox", str(error))
+            return
+        self.window.statusBar().showMessage(f"Imported {Path(path).name} with its lowest corner at {at}", 10000)
 
     def export_vox_dialog(self) -> None:
         def write(path, lo, hi, mask):

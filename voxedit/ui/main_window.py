@@ -151,7 +151,8 @@ class MainWindow(QtWidgets.QMainWindow):
             self.tool_actions[name] = action
         toolbar.addAction(self.clipboard.actions["paste_replaces"])
         menu.addSeparator()
-        self._action(menu, "brush_mode", "Next Brush &Mode (add, remove, paint)", "Tab", self.session.tools.next_brush_mode)
+        next_mode = self.session.tools.next_brush_mode
+        self._action(menu, "brush_mode", "Next Brush &Mode (add, remove, paint)", "Tab", next_mode)
         self._action(menu, "smaller", "Smaller Brush", "[", lambda: self._step_radius(-1))
         self._action(menu, "bigger", "Bigger Brush", "]", lambda: self._step_radius(1))
         blocks = menu.addMenu("Block")
@@ -174,7 +175,10 @@ class MainWindow(QtWidgets.QMainWindow):
             self.view_actions[name] = action
         self._show_render_settings(self.session.view.render)
         view_menu.addSeparator()
-        freeze = self._toggle(view_menu, "freeze", "&Freeze Culling", "F7", self.viewport.set_culling_frozen)
+        freeze = self._toggle(
+            view_menu, "freeze", "&Freeze Culling", "F7", lambda on: setattr(self.session.view, "frozen_culling", on)
+        )
+        self.session.view.events.frozen_culling.connect(lambda on: freeze.setChecked(on))  # a script may set it
         toolbar.addAction(freeze)
         self.view_actions["freeze"] = freeze
         view_menu.addSeparator()
@@ -358,7 +362,7 @@ class MainWindow(QtWidgets.QMainWindow):
 
         When the recovery cannot be written, the window stays open (the work is only here) and says why."""
         try:
-            recovery = self.session.autosave()
+            recovery = self.session.files.autosave()
         except WorldFileError as error:
             print(f"voxedit: unsaved work could not be written, so the editor stays open: {error}", file=sys.stderr)
             return False
@@ -401,7 +405,7 @@ class MainWindow(QtWidgets.QMainWindow):
         if self._keeping_work:
             return True
         if answered:
-            self.session.discard_recovery()
+            self.session.files.discard_recovery()
         return answered
 
     def event(self, event) -> bool:

@@ -14,7 +14,7 @@ from dataclasses import replace
 from PySide6 import QtWidgets
 
 from voxedit.session import Preferences
-from voxedit.session.preferences import MAX_RENDER_DISTANCE
+from voxedit.session.settings import MAX_RENDER_DISTANCE
 from voxedit.ui.dialogs import Buttons, add_buttons
 
 

@@ -14,7 +14,7 @@ import numpy as np
 
 from voxedit.edit import Clip, copy
 from voxedit.edit.clipboard import preview_voxels
-from voxedit.packing import mesh_pieces
+from voxedit.meshing import mesh_pieces
 from voxedit.render.overlays import box_edges, colored, grid_lines
 from voxedit.session import EditorSession
 from voxedit.world.chunk import chunk_keys_in
@@ -46,13 +46,13 @@ class SceneOverlays:
         self._preview = None
         session.view.events.render.connect(self._on_render_changed)
         self._world = session.world
-        self._world.add_listener(self._on_world_changed)
+        self._world.events.changed.connect(self._on_world_changed)
         events.world_replaced.connect(self._on_world_replaced)
 
     def _on_world_replaced(self, world) -> None:
-        self._world.remove_listener(self._on_world_changed)
+        self._world.events.changed.disconnect(self._on_world_changed)
         self._world = world
-        world.add_listener(self._on_world_changed)
+        world.events.changed.connect(self._on_world_changed)
         self._ghost_keys = {"selection": [], "paste": []}  # the renderer dropped every mesh
         self._show_lines()
 

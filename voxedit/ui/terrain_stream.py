@@ -36,11 +36,11 @@ class StreamStatus(QtCore.QObject):
         self.progress.hide()
 
     def _on_timer_tick(self) -> None:
-        session = self.session
-        streamer = session.streamer
-        session.update_streaming()
+        feed = self.session.feed
+        streamer = feed.streamer
+        feed.update()
         queued = streamer.queued if streamer is not None else 0
-        meshing = session.meshes_pending
+        meshing = feed.meshes_pending
         self.queued.setText(f"{queued} columns queued, {meshing} chunks meshing" if queued or meshing else "")
         if streamer is None or self._first_area_done:
             return

@@ -28,6 +28,7 @@ from voxedit.render import FrameStats
 from voxedit.render.frame import frame_camera
 from voxedit.render.presenter import CanvasPresenter
 from voxedit.session import EditorSession
+from voxedit.session.settings import SPEED_RANGE
 from voxedit.session.tools import aim
 from voxedit.ui.overlay import ViewportOverlay
 from voxedit.ui.scene_overlays import SceneOverlays
@@ -43,11 +44,9 @@ MOVE_KEYS = {
     "shift": (0, 0, -1),
     "q": (0, 0, -1),
 }
-SPEED_RANGE = (1.0, 400.0)
 LEFT, RIGHT, MIDDLE = 1, 2, 3
 LOOK_BUTTONS = (RIGHT, MIDDLE)
 ORBIT_DEGREES_PER_PIXEL = 0.4
-MESH_BUDGET_MS = 8.0  # of each frame, at least, for chunks queued for the GPU mesher
 
 
 class Viewport(QtCore.QObject):
@@ -62,11 +61,10 @@ class Viewport(QtCore.QObject):
         self.canvas = QRenderWidget(parent, present_method="bitmap", update_mode="ondemand", max_fps=60)
         self.canvas.setMinimumSize(320, 200)
         self.presenter = CanvasPresenter(self.canvas)
-        session.attach_renderer(self.presenter.renderer)
+        session.feed.attach(self.presenter.renderer)
         self.scene = SceneOverlays(session, self.presenter.renderer)
         self.overlay = ViewportOverlay(self.canvas)
         self.cull_camera: Camera | None = None  # set while culling is frozen
-        self.speed = 20.0  # blocks per second
         self.frames_drawn = 0
         self.last_stats = FrameStats()
         self._held: set[str] = set()
@@ -80,15 +78,17 @@ class Viewport(QtCore.QObject):
             *("key_down", "key_up", "pointer_down", "pointer_move", "pointer_up", "pointer_leave", "wheel"),
         )
         self.canvas.installEventFilter(self)
-        events = session.events
-        redraws = (session.view.events.render, events.meshes_ready, events.snapshots_ready, events.meshes_removed)
+        events, shown = session.events, session.feed.events
+        redraws = (session.view.events.render, shown.meshes_ready, shown.snapshots_ready, shown.meshes_removed)
         for signal in (*redraws, events.palette_changed):
             signal.connect(self.request_draw)
         for signal in (events.selection_changed, events.paste_preview_changed, events.canvas_changed):
             signal.connect(self._on_scene_changed)
-        for signal in (events.meshes_ready, events.palette_changed):  # what is under the cursor may have changed
+        for signal in (shown.meshes_ready, events.palette_changed):  # what is under the cursor may have changed
             signal.connect(lambda *_: self._show_cursor_info())
         session.view.events.camera.connect(self._on_camera_changed)
+        session.view.events.frozen_culling.connect(self._on_culling_frozen)
+        session.view.events.fly_speed.connect(lambda _speed: self._show_cursor_info())
         self._timer = QtCore.QTimer(self)
         self._timer.setInterval(16)
         self._timer.timeout.connect(self._on_timer_tick)
@@ -105,19 +105,19 @@ class Viewport(QtCore.QObject):
         render = session.view.render
         if render.occlusion_culling and self._inside_notice(self.cull_camera or session.view.camera):
             render = replace(render, occlusion_culling=False)  # from inside rock the walk misses what shows
+        # the core's queue says how long this frame's share of the GPU mesher's work is; it runs here, on the
+        # thread that owns the device
+        queue = session.feed.gpu_queue
+        left = queue.run(queue.frame_budget_ms(self.last_stats.frame_ms))
         memory = session.world.memory_stats()
-        stats = self.presenter.draw(session.view.camera, render, self.cull_camera, memory, self.mesh_budget_ms())
-        if stats.chunks_to_mesh:
+        stats = self.presenter.draw(session.view.camera, render, self.cull_camera, memory)
+        stats.chunks_to_mesh = left
+        if left:
             self.request_draw()
         self.frames_drawn += 1
         self.last_stats = stats
         # presenting follows this call; the frame's time is taken once the event loop is back
         QtCore.QTimer.singleShot(0, lambda: self._on_frame_presented(stats, started))
-
-    def mesh_budget_ms(self) -> float:
-        """The slice of a frame for chunks queued for the GPU mesher: a fixed 8 ms, or half the last frame's
-        time where frames are slow anyway (a software adapter), so a full remesh still moves on."""
-        return max(MESH_BUDGET_MS, 0.5 * self.last_stats.frame_ms)
 
     def _on_frame_presented(self, stats: FrameStats, started: float) -> None:
         stats.frame_ms = (time.perf_counter() - started) * 1000
@@ -128,8 +128,8 @@ class Viewport(QtCore.QObject):
         self._timer.stop()
         self.canvas.close()
 
-    def set_culling_frozen(self, frozen: bool) -> None:
-        """Stop the culling camera where it is (True) while the view camera flies on."""
+    def _on_culling_frozen(self, frozen: bool) -> None:
+        """The culling camera stops where the view is now (True) while the view camera flies on."""
         self.cull_camera = Camera(**vars(self.session.view.camera)) if frozen else None
         self.request_draw()
 
@@ -213,7 +213,8 @@ class Viewport(QtCore.QObject):
             self.session.view.camera = self.session.view.camera.zoomed(pivot, 0.85 if closer else 1 / 0.85)
         else:
             factor = 1.25 if closer else 0.8
-            self.speed = min(SPEED_RANGE[1], max(SPEED_RANGE[0], self.speed * factor))
+            view = self.session.view
+            view.fly_speed = min(SPEED_RANGE[1], max(SPEED_RANGE[0], view.fly_speed * factor))
             self._show_cursor_info()
 
     def pivot_at(self, x: float, y: float) -> np.ndarray:
@@ -254,7 +255,7 @@ class Viewport(QtCore.QObject):
         forward = sum(MOVE_KEYS[k][0] for k in self._held)
         right = sum(MOVE_KEYS[k][1] for k in self._held)
         up = sum(MOVE_KEYS[k][2] for k in self._held)
-        step = self.speed * dt
+        step = self.session.view.fly_speed * dt
         session = self.session
         session.view.camera = session.view.camera.moved(
             forward * step, right * step, up * step, session.horizontal_flight
@@ -313,7 +314,7 @@ class Viewport(QtCore.QObject):
     def _show_cursor_info(self) -> None:
         session = self.session
         camera = session.view.camera
-        text = f"camera {camera.x:.0f} {camera.y:.0f} {camera.z:.0f}  speed {self.speed:.0f}"
+        text = f"camera {camera.x:.0f} {camera.y:.0f} {camera.z:.0f}  speed {session.view.fly_speed:.0f}"
         hit = aim(session, self.ray(*self._pointer)) if self._pointer is not None else None
         if hit is not None and 0 <= hit.voxel[1] < WORLD_HEIGHT:
             world, front = session.world, hit.outside

@@ -68,9 +68,9 @@ def plan_relight(world, lo, hi, old: np.ndarray, new: np.ndarray, lowest_sky: in
     sun_seeds, block_seeds = changed_cells(old, new, tables.opaque, tables.emission, origin)
     if sun_seeds.size == 0 and block_seeds.size == 0:
         return None
-    blocks = world.gather(win_lo, win_hi, "blocks")
+    blocks = world.grid.gather(win_lo, win_hi, "blocks")
     blocks[tuple(slice(o, o + n) for o, n in zip(origin, new.shape))] = new
-    light = world.gather(win_lo, win_hi, "light")
+    light = world.grid.gather(win_lo, win_hi, "light")
     return RelightJob(win_lo, blocks, light, sun_seeds, block_seeds, None, tables.opaque, tables.emission)
 
 
@@ -92,12 +92,12 @@ def plan_fresh_column(world, lo, hi, blocks: np.ndarray) -> RelightJob:
     """Snapshot the window for a whole column of `blocks` replacing air at [lo, hi)."""
     win_lo, win_hi = window(lo, hi, 0)
     origin = [lo[i] - win_lo[i] for i in range(3)]
-    snapshot = world.gather(win_lo, win_hi, "blocks")
+    snapshot = world.grid.gather(win_lo, win_hi, "blocks")
     snapshot[tuple(slice(o, o + n) for o, n in zip(origin, blocks.shape))] = blocks
     empty = np.zeros(0, np.int64)
     column = (origin[0], origin[0] + blocks.shape[0], origin[2], origin[2] + blocks.shape[2])
     tables = world.palette.tables
-    light = world.gather(win_lo, win_hi, "light")
+    light = world.grid.gather(win_lo, win_hi, "light")
     return RelightJob(win_lo, snapshot, light, empty, empty, column, tables.opaque, tables.emission)
 
 
@@ -111,14 +111,14 @@ def relight_after_edit(world, lo, hi, old: np.ndarray, new: np.ndarray):
     result = None if job is None else run_relight(job)
     if result is None:
         return None
-    world.scatter(result.lo, result.light, "light")
+    world.grid.scatter(result.lo, result.light, "light")
     return result.lo, result.hi
 
 
 def update_heights(world, lo, hi, old, new) -> int:
     """Store the new sky heights of the box's columns; return the lowest old or new one."""
     lo_xz, hi_xz = (lo[0], lo[2]), (hi[0], hi[2])
-    before = world.heights(lo_xz, hi_xz)
+    before = world.heights.read(lo_xz, hi_xz)
     opaque = world.palette.opaque
     changed = (opaque[old] != opaque[new]).any(axis=1)
     if not changed.any():
@@ -130,7 +130,7 @@ def update_heights(world, lo, hi, old, new) -> int:
     lost_top = (before > lo[1]) & (before <= hi[1]) & ~has_top
     if lost_top.any():
         after = np.where(lost_top, _tops_below(world, lo, hi), after)
-    world.set_heights(lo_xz, after.astype(np.int16))
+    world.heights.write(lo_xz, after.astype(np.int16))
     return int(min(before.min(), after.min(), lo[1]))
 
 
@@ -138,7 +138,7 @@ def _tops_below(world, lo, hi) -> np.ndarray:
     """Sky heights of the box's columns counting only cells below the box."""
     if lo[1] == 0:
         return np.zeros((hi[0] - lo[0], hi[2] - lo[2]), np.int64)
-    below = world.palette.opaque[world.gather((lo[0], 0, lo[2]), (hi[0], lo[1], hi[2]), "blocks")].astype(bool)
+    below = world.palette.opaque[world.grid.gather((lo[0], 0, lo[2]), (hi[0], lo[1], hi[2]), "blocks")].astype(bool)
     return np.where(below.any(axis=1), lo[1] - np.argmax(below[:, ::-1, :], axis=1), 0)
 
 
@@ -146,5 +146,5 @@ def column_heights(world, cx: int, cz: int, opaque: np.ndarray | None = None) ->
     """The sky heights of chunk column (cx, cz) from its stored blocks: per (x, z), one above its highest
     opaque cell (0: none), as int16; opacity by id from `opaque` (default: the world's palette)."""
     opaque = world.palette.opaque if opaque is None else opaque
-    solid = opaque[world.gather(*column_box(cx, cz), "blocks")].astype(bool)
+    solid = opaque[world.grid.gather(*column_box(cx, cz), "blocks")].astype(bool)
     return np.where(solid.any(axis=1), WORLD_HEIGHT - np.argmax(solid[:, ::-1, :], axis=1), 0).astype(np.int16)

@@ -7,8 +7,11 @@ and only those. An entry whose emission changes is relit around its cells;
 one whose opacity changes also changes the sky heights of its columns, and
 the faces and AO of its neighbours (so the chunks around it are remeshed).
 
-The chunks that hold an id are found by one vectorised pass over the stored
-chunks (`World.chunks_holding`). The light is remade by the edit kernel
+The chunks in memory that hold an id are found by one vectorised pass over
+the grid's pool (`chunks_holding`); `chunks_using` adds the stored chunks
+not read in, which the world's chunk source reads one at a time and does
+not keep. Before relighting, the source brings in what the relight reads
+(a world file's chunks lit under the old palette). The light is remade by the edit kernel
 (`relight_window`) with the new tables, seeded with the cells that hold the
 changed ids, as if those cells had changed block: one window per chunk
 column, around the box of those cells and sized as for an edit
@@ -23,6 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from voxedit.blocks import MAX_BLOCKS, PaletteChange
+from voxedit.kernels.gather import slots_holding
 from voxedit.world import lighting
 from voxedit.world.chunk import CHUNK_SIZE, CHUNKS_HIGH, chunk_keys_in
 
@@ -31,9 +35,10 @@ _NEIGHBOURS = [(dx, dy, dz) for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in 
 
 def apply(world, change: PaletteChange) -> tuple[set, set]:
     """Relight `world` after `change` of its palette; returns (chunks to remesh, chunks whose light was written)."""
+    world.columns.prepare_relight(change)
     if change.colours_only:
         return set(), set()
-    holding = world.chunks_holding(change.relight | change.remesh)
+    holding = chunks_holding(world, change.relight | change.remesh)
     remesh, written = set(holding), set()
     if change.opacity:
         remesh |= {
@@ -58,6 +63,34 @@ def apply(world, change: PaletteChange) -> tuple[set, set]:
     return remesh, written
 
 
+def chunks_holding(world, ids) -> set:
+    """Keys of the chunks in memory whose blocks hold any of `ids` (one vectorised pass over the pool)."""
+    wanted = {int(i) for i in ids}
+    grid = world.grid
+    found, keys, slots = set(), [], []
+    for key, chunk in grid.chunks.items():
+        layer = chunk.blocks
+        if layer.slot < 0:
+            if layer.value in wanted:
+                found.add(key)
+        else:
+            keys.append(key)
+            slots.append(layer.slot)
+    if slots and wanted:
+        ids = np.array(sorted(wanted), np.uint8)
+        hits = slots_holding(grid.block_pool.data, np.array(slots, np.int64), ids)
+        found.update(k for k, hit in zip(keys, hits) if hit)
+    return found
+
+
+def chunks_using(world, ids) -> set:
+    """Keys of every stored chunk whose blocks hold any of `ids`: the ones in memory (`chunks_holding`)
+    and the ones the world's source still holds (a lazily opened world's unread chunks, a generated
+    world's edits of columns not made yet), read one at a time and not kept."""
+    wanted = _mask(int(i) for i in ids)
+    return chunks_holding(world, ids) | set(world.columns.holding(wanted))
+
+
 def _mask(ids) -> np.ndarray:
     mask = np.zeros(MAX_BLOCKS, bool)
     mask[list(ids)] = True
@@ -70,9 +103,9 @@ def _update_heights(world, holding) -> dict:
     heights = {}
     for cx, cz in {(k[0], k[2]) for k in holding}:
         lo_xz = (cx * CHUNK_SIZE, cz * CHUNK_SIZE)
-        before = world.heights(lo_xz, (lo_xz[0] + CHUNK_SIZE, lo_xz[1] + CHUNK_SIZE))
+        before = world.heights.read(lo_xz, (lo_xz[0] + CHUNK_SIZE, lo_xz[1] + CHUNK_SIZE))
         after = lighting.column_heights(world, cx, cz)
-        world.set_heights(lo_xz, after)
+        world.heights.write(lo_xz, after)
         heights[(cx, cz)] = (before, after)
     return heights
 
@@ -88,16 +121,16 @@ def _relight_column(world, keys, sun: np.ndarray, block: np.ndarray, heights):
         x1, z1 = x0 + hi[0] - lo[0], z0 + hi[2] - lo[2]
         lowest = min(lowest, *(int(h[x0:x1, z0:z1].min()) for h in heights))
     reach = lighting.REACH
-    world.ensure_columns((lo[0] - reach, 0, lo[2] - reach), (hi[0] + reach, 1, hi[2] + reach))
+    world.columns.ensure((lo[0] - reach, 0, lo[2] - reach), (hi[0] + reach, 1, hi[2] + reach))
     win_lo, win_hi = lighting.window(lo, hi, lowest)
-    blocks = world.gather(win_lo, win_hi, "blocks")
+    blocks = world.grid.gather(win_lo, win_hi, "blocks")
     origin = [a - w for a, w in zip(lo, win_lo)]
     cells = blocks[tuple(slice(o, o + b - a) for o, a, b in zip(origin, lo, hi))]
     tables = world.palette.tables
     job = lighting.RelightJob(
         win_lo,
         blocks,
-        world.gather(win_lo, win_hi, "light"),
+        world.grid.gather(win_lo, win_hi, "light"),
         _packed(sun[cells], origin),
         _packed(block[cells], origin),
         None,
@@ -107,7 +140,7 @@ def _relight_column(world, keys, sun: np.ndarray, block: np.ndarray, heights):
     result = lighting.run_relight(job)
     if result is None:
         return None
-    world.scatter(result.lo, result.light, "light")
+    world.grid.scatter(result.lo, result.light, "light")
     return result.lo, result.hi
 
 

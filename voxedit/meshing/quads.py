@@ -1,4 +1,4 @@
-"""Turning voxels into quads: the public meshing API.
+"""Quad records, and the one entry to the meshing kernel.
 
 A quad is one rectangle of faces. Faces are numbered 0..5 for +X, -X, +Y,
 -Y, +Z, -Z; a face's in-plane axes (U, V) are the two other axes in
@@ -61,7 +61,7 @@ def mesh_snapshot(
     method: str = "greedy",
     depth: int = 32,
     opaque: np.ndarray | None = None,
-):
+) -> SnapshotMesh:
     """Mesh a padded snapshot: a box of block ids plus its one-cell border, laid out by `padded_shape`.
 
     The one entry to the meshing kernel for every caller (chunks, mesh jobs,
@@ -94,7 +94,7 @@ def as_quads(rows: np.ndarray) -> np.ndarray:
 
 
 def mesh_voxels(voxels: np.ndarray, method: str = "greedy", palette: Palette | None = None) -> np.ndarray:
-    """Quads for a box of voxels indexed [x, y, z]; cells outside the box count as air.
+    """Quads for a box of voxels indexed [x, y, z], one record per quad; cells outside the box count as air.
 
     Parameters
     ----------

@@ -51,6 +51,8 @@ def format_rows() -> list[Row]:
     folder = Path(tempfile.mkdtemp(prefix="voxedit-bench-"))
     sparse = folder / "sparse.vox"
     sparse.write_bytes(_scene([(0, 0, 0), (8191, 8191, 0)]))
+    scattered = folder / "scattered.vox"
+    _write_scattered(scattered)
     repeated = folder / "repeated.vox"
     repeated.write_bytes(_scene([(0, 0, 0)], copies=100_000))  # 400 KB: one group lists one node 100,000 times
     rows = [
@@ -61,6 +63,12 @@ def format_rows() -> list[Row]:
             2,
         ),
         target_row("  its peak memory above the process", _peak_mib(sparse), "MiB", 300),
+        target_row(
+            f"import a {scattered.stat().st_size / 1e6:.1f} MB .vox of 255,000 voxels scattered in 256³",
+            _seconds(lambda: import_vox(World(), scattered, (0, 0, 0))),
+            "s",
+            2,
+        ),
         target_row(
             "refuse a .vox that places one model 100,000 times",
             _seconds(lambda: _refused(lambda: import_vox(World(), repeated, (0, 0, 0)), VoxFormatError)),
@@ -77,6 +85,18 @@ def format_rows() -> list[Row]:
         file.unlink()
     folder.rmdir()
     return rows
+
+
+def _write_scattered(path: Path) -> None:
+    """The most voxels a 1 MB file holds, each alone: every chunk of a 256³ model relit for scattered cells."""
+    import numpy as np
+
+    from voxedit.vox import default_palette, write_vox
+
+    rng = np.random.default_rng(1)
+    voxels = np.zeros((256, 256, 256), np.uint8)
+    voxels.reshape(-1)[rng.choice(voxels.size, 255_000, replace=False)] = rng.integers(1, 20, 255_000)
+    write_vox(path, voxels, default_palette())
 
 
 def _seconds(call) -> float:

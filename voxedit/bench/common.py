@@ -79,7 +79,7 @@ def format_table(rows: list[Row]) -> str:
 
 
 #: bump when the layout of the stored-chunk worlds changes: the cached files are then made again
-STORED_LAYOUT = 1
+STORED_LAYOUT = 2  # 2: format-4 files (an older voxedit cannot read them, so it keeps its own)
 
 
 def stored_world_file(chunks: int, surface_every: int, folder: Path | None = None) -> Path:

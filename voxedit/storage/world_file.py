@@ -91,7 +91,6 @@ from voxedit.storage.stored_chunks import (
     deny_file_sql,
     file_place,
     read_index,
-    read_save_id,
 )
 from voxedit.storage.world_lock import acquire, follow_saved_file, held_here
 from voxedit.storage.world_meta import (
@@ -180,15 +179,7 @@ def save_world(
 def _save(world: World, path: Path, progress, document: WorldDocument | None, as_copy: bool, overwrite: bool):
     real = Path(os.path.realpath(path))  # a link's target is written and renamed over, never the link
     own_file = document is not None and document.path is not None and os.path.realpath(document.path) == str(real)
-    if own_file and not as_copy and not overwrite:
-        _check_same_file(real, document)
-    incremental = (
-        own_file
-        and not as_copy
-        and not overwrite
-        and real.exists()
-        and (_stored_format(real) or 0) >= CHECKSUMMED_FROM  # never a mix of chunk row formats in one file
-    )
+    incremental = own_file and not as_copy and not overwrite and _saves_into(real, document)
     keys = sorted(document.unsaved if incremental else _complete(world, document))
     target = real if incremental else real.with_name(real.name + ".saving")
     world_id = (document.world_id if document is not None else None) or uuid.uuid4().hex
@@ -218,37 +209,48 @@ def _save(world: World, path: Path, progress, document: WorldDocument | None, as
         document.mark_saved(path, FileIdentity(world_id, ids["save_id"], *file_place(real)))
 
 
-def _check_same_file(path: Path, document: WorldDocument) -> None:
-    """Raise WorldReplacedError when the file at `path` is not the one the document was opened from or last
-    saved to (no file there at all is fine: a complete save follows, from what the world holds). A document
-    made by hand with a path, that never saw its file, is taken at its word."""
-    current = file_identity(path)
+def _saves_into(path: Path, document: WorldDocument) -> bool:
+    """Whether a save of the document's world goes into its own file at `path` (only what changed), after
+    checking that file: WorldReplacedError when it is not the one the document was opened from or last
+    saved to. No file there at all, or one of a format whose chunk rows differ, is written whole instead
+    (never a mix of chunk row formats in one file). A document made by hand with a path, that never saw
+    its file, is taken at its word."""
+    current, version = _file_facts(path)
     if current is not None and document.file is not None and current != document.file:
         raise WorldReplacedError(path)
+    return current is not None and (version or 0) >= CHECKSUMMED_FROM
 
 
 def file_identity(path) -> FileIdentity | None:
     """Which file the world file at `path` is: its world and save ids (None where it has none, or cannot be
     read as a world) and its inode; None when there is no file at `path`. WorldFileError for a file that
     holds SQL or tables of its own, which is no world to read ids from."""
+    return _file_facts(path)[0]
+
+
+def _file_facts(path) -> tuple[FileIdentity | None, int | None]:
+    """`file_identity` and the format version of the world file at `path`, read through one connection (None
+    where there is no file, or no readable version)."""
     try:
         place = file_place(path)
     except FileNotFoundError:
-        return None
-    world_id = save_id = None
+        return None, None
     try:
         connection = connect_read_only(Path(path))
     except WorldFileError:
-        return FileIdentity(None, None, *place)
+        return FileIdentity(None, None, *place), None
+    values = {}
     try:
         _check_schema(connection, path)
-        row = connection.execute("SELECT value FROM meta WHERE key = 'world_id'").fetchone()
-        world_id, save_id = json.loads(row[0]) if row else None, read_save_id(connection)
+        rows = connection.execute("SELECT key, value FROM meta WHERE key IN ('world_id', 'save_id', 'format')")
+        values = {key: json.loads(value) for key, value in rows}
     except (sqlite3.Error, ValueError, TypeError):
         pass
     finally:
         connection.close()
-    return FileIdentity(world_id if isinstance(world_id, str) else None, save_id, *place)
+    world_id, save_id, version = (values.get(key) for key in (b"world_id", b"save_id", b"format"))
+    identity = FileIdentity(*(v if isinstance(v, str) else None for v in (world_id, save_id)), *place)
+    return identity, version if type(version) is int else None
 
 
 def read_file_ids(path) -> tuple[str | None, str | None] | None:
@@ -268,20 +270,6 @@ def _complete(world: World, document: WorldDocument | None) -> set:
         return set(world.chunk_keys())
     waiting = set(world.columns.edit_keys())
     return (set(world.chunk_keys()) if document is None else document.edited) | waiting
-
-
-def _stored_format(path: Path) -> int | None:
-    """The format version of the world file at `path`, or None where it has no readable one."""
-    try:
-        connection = connect_read_only(path)
-        try:
-            _check_schema(connection, path)
-            row = connection.execute("SELECT value FROM meta WHERE key = 'format'").fetchone()
-        finally:
-            connection.close()
-        return json.loads(row[0]) if row else None
-    except (WorldFileError, sqlite3.Error, ValueError, TypeError):
-        return None
 
 
 def _discard(path: Path) -> None:

@@ -37,6 +37,24 @@ def dialogs(monkeypatch, tmp_path):
 
 
 @pytest.fixture
+def answer(monkeypatch):
+    """answer(button): from now on every question box is answered with `button`; returns the list of the
+    (title, text) of each question asked."""
+
+    def answer_with(button) -> list:
+        asked = []
+
+        def question(parent, title, text, *args, **kwargs):
+            asked.append((title, text))
+            return button
+
+        monkeypatch.setattr(QtWidgets.QMessageBox, "question", question)
+        return asked
+
+    return answer_with
+
+
+@pytest.fixture
 def make_window(qtbot):
     """make_window(world, camera, size=None): the real main window on a session of `world`, shown, first frame drawn."""
     from voxedit.ui.app import make_session

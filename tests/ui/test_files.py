@@ -168,21 +168,15 @@ def test_saving_over_a_file_another_program_replaced_asks_first(monkeypatch, win
     assert window.isWindowModified() == (answer == "Cancel")
 
 
-def test_a_vox_scene_too_large_to_preview_is_offered_for_import_at_the_camera(floor_window, tmp_path, monkeypatch):
+def test_a_vox_scene_too_large_to_preview_is_offered_for_import_at_the_camera(floor_window, tmp_path, answer):
     """Two voxels 8,191 cells apart: no clip can show them before they land, but they can land."""
     from tests.storage.test_vox_bounds import two_voxels, write
 
     path = write(tmp_path, two_voxels((8191, 8191, 0)))
-    asked = []
-
-    def yes(parent, title, text, *args, **kwargs):
-        asked.append(text)
-        return QtWidgets.QMessageBox.StandardButton.Yes
-
-    monkeypatch.setattr(QtWidgets.QMessageBox, "question", yes)
+    asked = answer(QtWidgets.QMessageBox.StandardButton.Yes)
     window = floor_window
     window.files.preview_vox(str(path))
-    assert len(asked) == 1 and "cannot be shown" in asked[0]
+    assert len(asked) == 1 and "cannot be shown" in asked[0][1]
     assert window.session.tools.name != "paste" and window.session.history.steps[-1].text == f"Import {path.name}"
     world = window.session.world  # the union's lowest corner at the camera's cell (8, 30, 8)
     assert world.get_voxel(8, 30, 8 + 8191) and world.get_voxel(8 + 8191, 30, 8)

@@ -96,23 +96,17 @@ def test_ctrl_c_without_unsaved_changes_ends_the_editor_at_once(tmp_path):
     assert not os.path.exists(recovery)
 
 
-def test_a_ctrl_c_after_its_question_was_cancelled_quits_keeping_the_work(floor_window, dialogs, monkeypatch, capsys):
+def test_a_ctrl_c_after_its_question_was_cancelled_quits_keeping_the_work(floor_window, answer, capsys):
     """The first Ctrl+C asks (Cancel keeps the window); the next one writes the recovery and closes."""
-    asked = []
-
-    def cancel(parent, title, text, *args, **kwargs):
-        asked.append(title)
-        return QtWidgets.QMessageBox.StandardButton.Cancel
-
-    monkeypatch.setattr(QtWidgets.QMessageBox, "question", cancel)
+    asked = answer(QtWidgets.QMessageBox.StandardButton.Cancel)
     window = floor_window
     window.session.world.set_voxel(3, 11, 3, "glowstone")
     assert not window.interrupt()
-    assert asked == ["Unsaved changes"] and window.isVisible()
+    assert [title for title, _ in asked] == ["Unsaved changes"] and window.isVisible()
     recovery = window.session.files.recovery_path()
     assert not recovery.exists()
     assert window.interrupt()
-    assert not window.isVisible() and asked == ["Unsaved changes"]
+    assert not window.isVisible() and [title for title, _ in asked] == ["Unsaved changes"]
     assert open_world(recovery).get_voxel(3, 11, 3) != 0
     assert capsys.readouterr().err == f"voxedit: unsaved work written to {recovery}\n"
 
